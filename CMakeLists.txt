@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(scm VERSION 0.1.0 LANGUAGES CXX)
+
+# scm: the DLR Soil Contact Model on Embree, oneTBB and OpenVDB.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(SCM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SCM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SCM_BUILD_APPS "Build the scm command line" ON)
+
+# Order matters: TBB and embree in CONFIG mode before OpenVDB's module path,
+# whose own FindTBB.cmake would otherwise shadow TBB's config package.
+find_package(TBB 2021 CONFIG REQUIRED COMPONENTS tbb)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(assimp CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+
+include(GNUInstallDirs)
+set(SCM_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+# One library per layer; dependencies point one way: kernels <- engine <- io <- apps.
+add_subdirectory(kernels)
+add_subdirectory(engine)
+add_subdirectory(io)
+
+add_library(scm INTERFACE)
+target_link_libraries(scm INTERFACE scm_kernels scm_engine scm_io)
+add_library(scm::scm ALIAS scm)
+
+if(SCM_BUILD_APPS)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_subdirectory(apps)
+endif()
+if(SCM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SCM_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# --- install and export: find_package(scm) -> scm::scm ----------------------
+install(TARGETS scm scm_kernels scm_engine scm_io EXPORT scmTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scm)
+foreach(layer kernels engine io)
+  install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scm/${layer}
+    FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(EXPORT scmTargets NAMESPACE scm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scm)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/scmConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/scmConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scm)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/scmConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scmConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/scmConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scm)
+install(DIRECTORY datasets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scm/datasets)

@@ -1,0 +1,88 @@
+#include "kernels/contact_forces.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace scm::kernels {
+namespace {
+
+constexpr std::size_t kGrain = 512;
+
+struct Parts {
+  Wrench sink, bull, fric;
+};
+
+void addTo(Wrench& w, const Eigen::Vector3d& arm, const Eigen::Vector3d& F) {
+  w.force += F;
+  w.moment += arm.cross(F);
+}
+
+Wrench sum(const Wrench& a, const Wrench& b) { return {a.force + b.force, a.moment + b.moment}; }
+
+}  // namespace
+
+ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
+                            const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
+                            std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force) {
+  ContactResult out;
+  const Window& w = f.win;
+  for (const Patch& patch : ps.patches) {
+    const double b = std::max(patch.bstar, soil.bMin);
+    if (patch.bstar < soil.bMin) ++out.clampedPatches;
+    const double modulus = soil.kc / b + soil.kphi;  // eq (4): kc/b* + kphi
+    const Parts parts = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(patch.begin, patch.end, kGrain), Parts{},
+        [&](const tbb::blocked_range<std::size_t>& r, Parts acc) {
+          for (std::size_t k = r.begin(); k != r.end(); ++k) {
+            const std::size_t n = ps.order[k];
+            const double a = f.area[n];
+            const Eigen::Vector3d x(w.x(w.li(n)), w.y(w.lj(n)), f.zcell[n]);
+            const Eigen::Vector3d& nu = f.ncell[n];
+            const double z = f.h0[n] - f.zcell[n];  // sinkage below the undisturbed level, §4
+            const double p = z > 0.0 ? std::max(0.0, gamma[n] * modulus * std::pow(z, soil.n)) : 0.0;  // eq (4)
+            pressure[n] = p;
+            const double as = a / std::max(std::abs(nu.z()), soil.cosThetaMax);  // body surface area, §5
+            const Eigen::Vector3d arm = x - motion.reference;
+            const Eigen::Vector3d v = motion.velocity + motion.omega.cross(arm);
+            const double shear = soil.c + p * soil.tanPhi;  // Mohr-Coulomb strength [Pa]
+
+            // eq (5): sinkage resistance along the normal, or vertical (Bekker on a_i).
+            const Eigen::Vector3d Fs = sw.direction == PressureDirection::Normal
+                                           ? Eigen::Vector3d(-p * as * nu)
+                                           : Eigen::Vector3d(0.0, 0.0, p * a);
+            Eigen::Vector3d Fb = Eigen::Vector3d::Zero();
+            if (sw.bulldozing) {
+              // eq (6): only where the surface point moves horizontally into the soil.
+              const Eigen::Vector3d nuh(nu.x(), nu.y(), 0.0);
+              if (nuh.norm() > 1e-9 && v.x() * nuh.x() + v.y() * nuh.y() > 0.0) Fb = -shear * as * nuh;
+            }
+            Eigen::Vector3d Ff = Eigen::Vector3d::Zero();
+            if (sw.friction) {
+              // eq (7): Coulomb capped by Mohr-Coulomb, regularised below v_eps.
+              const Eigen::Vector3d vt = v - v.dot(nu) * nu;
+              const double speed = vt.norm();
+              if (speed > 0.0) {
+                const double traction = std::min(soil.mu * p, shear) * std::min(1.0, speed / soil.vEps);
+                Ff = -traction * as * (vt / speed);
+              }
+            }
+            force[n] = Fs + Fb + Ff;
+            addTo(acc.sink, arm, Fs);
+            addTo(acc.bull, arm, Fb);
+            addTo(acc.fric, arm, Ff);
+          }
+          return acc;
+        },
+        [](Parts a, const Parts& b) { return Parts{sum(a.sink, b.sink), sum(a.bull, b.bull), sum(a.fric, b.fric)}; });
+    out.sinkage = sum(out.sinkage, parts.sink);
+    out.bulldozing = sum(out.bulldozing, parts.bull);
+    out.friction = sum(out.friction, parts.fric);
+  }
+  out.total = sum(sum(out.sinkage, out.bulldozing), out.friction);
+  return out;
+}
+
+}  // namespace scm::kernels

@@ -1,0 +1,55 @@
+#pragma once
+// Pressure (spec §4, eqs (1)-(4)) and contact forces (spec §5, eqs (5)-(7)) per footprint
+// node, and their resultant about the body's reference point, summed in a fixed order.
+#include <Eigen/Core>
+#include <vector>
+
+#include "kernels/footprint.hpp"
+#include "kernels/patches.hpp"
+
+namespace scm::kernels {
+
+struct ContactSoil {
+  double n = 1.0;         // sinkage exponent [-]
+  double kc = 0.0;        // cohesive modulus [N/m^(n+1)]
+  double kphi = 0.0;      // frictional modulus [N/m^(n+2)]
+  double c = 0.0;         // cohesion [Pa]
+  double tanPhi = 0.0;    // tan(internal friction angle) [-]
+  double mu = 0.0;        // body-soil friction coefficient [-]
+  double vEps = 0.005;    // friction regularisation speed [m/s]
+  double bMin = 0.02;     // smallest plate size in Bekker's law [m]
+  double cosThetaMax = 0.17364817766693041;  // cos 80 deg: cap of as_i on near-vertical faces
+};
+
+enum class PressureDirection { Normal, Vertical };
+
+struct ContactSwitches {
+  PressureDirection direction = PressureDirection::Normal;
+  bool bulldozing = true;
+  bool friction = true;
+};
+
+struct BodyMotion {
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // moment reference point, world [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();   // of the reference point [m/s]
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();      // angular velocity [rad/s]
+};
+
+struct Wrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // [N]
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // about BodyMotion::reference [N m]
+};
+
+struct ContactResult {
+  Wrench total;
+  Wrench sinkage, bulldozing, friction;  // parts of the total, eqs (5), (6), (7)
+  std::size_t clampedPatches = 0;         // patches whose b* was raised to b_min
+};
+
+// gamma: centrality weight per node (window-indexed). Writes pressure [Pa] and force [N]
+// per node (window-indexed) for the nodes of ps.order.
+ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
+                            const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
+                            std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force);
+
+}  // namespace scm::kernels

@@ -1,0 +1,68 @@
+#pragma once
+// Footprint (spec §3): which window nodes the body presses, with what area, sinkage and
+// normal. Three methods trade speed for accuracy:
+//   columns  the paper's lowest mesh vertex per grid column (baseline);
+//   rays     one vertical Embree ray per node, a node owns its whole d x d dual cell;
+//   subcell  rays plus refinement rays inside boundary cells, so a node's area is the
+//            covered fraction of its dual cell and the contour is located inside cells.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "kernels/ray_caster.hpp"
+#include "kernels/window.hpp"
+
+namespace scm::kernels {
+
+enum class FootprintMethod { Columns, Rays, Subcell };
+
+// Per-node contact state over a window (structure of arrays). `resize` stays within
+// capacity after the first steps, so a step allocates nothing.
+struct FootprintField {
+  Window win;
+  std::vector<double> h;                 // current soil height [m] (input)
+  std::vector<double> h0;                // undisturbed base height [m] (input)
+  std::vector<double> zb;                // body's lowest surface over the node centre [m], +inf if none
+  std::vector<Eigen::Vector3d> normal;   // body normal at that hit, into the soil (n_z <= 0)
+  std::vector<std::uint8_t> inside;      // node centre under the body and below the soil
+  std::vector<double> area;              // covered horizontal area of the dual cell [m^2]
+  std::vector<double> zcell;             // body height over the covered part of the cell [m]
+  std::vector<Eigen::Vector3d> ncell;    // mean body normal over the covered part
+  std::vector<double> contour;           // footprint boundary length inside this cell [m]
+  std::vector<std::int32_t> label;       // patch id, -1 outside the footprint
+  std::vector<std::uint32_t> scratch;    // per-step index lists (candidates, patch order)
+
+  void resize(const Window& w);
+};
+
+// Where the body is: rays start below its lowest point and stop above its highest.
+struct RayFrame {
+  Eigen::Vector3d position;  // body reference point, world [m]
+  double zlo = 0.0, zhi = 0.0;  // world z extent of the body [m]
+  double margin = 0.01;         // [m]
+  float originZ() const { return float(zlo - margin - position.z()); }
+  float tfar() const { return float(zhi - zlo + 2.0 * margin); }
+};
+
+struct SubcellOptions {
+  int samples = 4;      // sub-cells per dual-cell side (samples+1)^2 corner rays
+  int bisections = 10;  // rays per boundary crossing on a sub-cell edge
+};
+
+// rays: one vertical ray per window node -> zb, normal, inside.
+void castNodeRays(const RayCaster& rc, const RayFrame& frame, FootprintField& f);
+
+// columns: lowest world-space mesh vertex per grid column -> zb, normal, inside.
+// vertexNormals are unit outward normals, oriented here into the soil.
+void lowestVertexColumns(const std::vector<Eigen::Vector3d>& worldVertices,
+                         const std::vector<Eigen::Vector3d>& worldVertexNormals, FootprintField& f);
+
+// Whole-cell areas (rays, columns): a node in the footprint owns its full dual cell; the
+// contour is the marching-squares line of the penetration h - zb on the node grid.
+void wholeCellAreas(FootprintField& f);
+
+// subcell: covered fraction of each boundary cell and the contour inside it.
+void subcellAreas(const RayCaster& rc, const RayFrame& frame, const SubcellOptions& opt,
+                  FootprintField& f);
+
+}  // namespace scm::kernels

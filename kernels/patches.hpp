@@ -1,0 +1,29 @@
+#pragma once
+// Connected footprint patches (4-connectivity, spec §3) and their size measures (spec §4).
+#include <cstdint>
+#include <vector>
+
+#include "kernels/footprint.hpp"
+
+namespace scm::kernels {
+
+struct Patch {
+  std::uint32_t begin = 0, end = 0;  // range of this patch's nodes in PatchSet::order
+  double area = 0.0;                 // A = sum a_i [m^2]
+  double contour = 0.0;              // U [m]
+  double bstar = 0.0;                // b* = 2A/U, eq (2) [m]
+};
+
+struct PatchSet {
+  std::vector<Patch> patches;
+  std::vector<std::uint32_t> order;   // footprint nodes grouped by patch, ascending index inside
+  std::vector<std::int32_t> parent;   // union-find scratch
+  std::vector<std::uint32_t> count;   // counting-sort scratch
+  std::size_t nodeCount() const { return patches.empty() ? 0 : patches.back().end; }
+};
+
+// Labels nodes with area > 0 into 4-connected patches, numbered in scan order of their
+// first node (deterministic). Fills f.label and ps; returns the number of patches.
+std::size_t labelPatches(FootprintField& f, PatchSet& ps);
+
+}  // namespace scm::kernels

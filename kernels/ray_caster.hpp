@@ -1,0 +1,48 @@
+#pragma once
+// One Embree BVH per mesh, built once; the body's orientation enters as an instance
+// transform (a ~3 us top-level commit), never as a rebuild. Rays are formed in a frame
+// centred on the body's position so float precision does not depend on where the body is.
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+struct RTCDeviceTy;
+struct RTCSceneTy;
+
+namespace scm::kernels {
+
+class RayCaster {
+ public:
+  static constexpr int kPacket = 16;
+  static constexpr float kMiss = std::numeric_limits<float>::infinity();
+
+  // vertices: 3 floats per vertex in the body frame [m]; triangles: 3 indices each.
+  RayCaster(const std::vector<float>& vertices, const std::vector<std::uint32_t>& triangles);
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  // Sets the body-to-world rotation of the instance and commits the top-level scene.
+  void setRotation(const Eigen::Matrix3d& R);
+
+  // Upward (+z world) rays from origins relative to the body position [m].
+  // Writes the hit distance (kMiss if none) and the hit triangle (-1 if none).
+  void castUp(int count, const float* ox, const float* oy, float oz, float tfar,
+              float* t, std::int32_t* prim) const;  // count <= kPacket, one packet
+  float castUp1(float ox, float oy, float oz, float tfar, std::int32_t* prim) const;
+
+  // Unit world normal of triangle `prim`, oriented into the soil (n_z <= 0) since the
+  // upward ray meets the body's underside from below.
+  Eigen::Vector3d soilNormal(std::int32_t prim) const;
+
+ private:
+  RTCDeviceTy* device_ = nullptr;
+  RTCSceneTy* mesh_ = nullptr;
+  RTCSceneTy* top_ = nullptr;
+  unsigned instance_ = 0;
+  std::vector<Eigen::Vector3d> localNormals_;
+  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
+};
+
+}  // namespace scm::kernels
