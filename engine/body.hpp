@@ -1,0 +1,59 @@
+#pragma once
+// A rigid contact body (spec §2): mesh in its own frame, pose and twist in the world, and
+// the Embree BVH built once for its mesh.
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/mesh.hpp"
+#include "kernels/footprint.hpp"
+#include "kernels/ray_caster.hpp"
+
+namespace scm {
+
+struct Pose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();                // reference point, world [m]
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
+};
+
+struct Twist {
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();   // of the reference point [m/s]
+  Eigen::Vector3d angular = Eigen::Vector3d::Zero();  // [rad/s]
+};
+
+class Body {
+ public:
+  Body(std::string name, TriangleMesh mesh, double mu, double vEps);
+
+  const std::string& name() const { return name_; }
+  const TriangleMesh& mesh() const { return mesh_; }
+  const kernels::RayCaster& caster() const { return *caster_; }
+  const Pose& pose() const { return pose_; }
+  const Twist& twist() const { return twist_; }
+  double mu() const { return mu_; }      // body-soil friction coefficient [-]
+  double vEps() const { return vEps_; }  // friction regularisation speed [m/s]
+
+  void setPose(const Pose& p);  // moves the BVH by its instance transform
+  void setTwist(const Twist& t) { twist_ = t; }
+
+  // World-space axis-aligned bounds of the posed mesh [m].
+  Eigen::Vector3d worldLower() const { return lo_; }
+  Eigen::Vector3d worldUpper() const { return hi_; }
+  kernels::RayFrame rayFrame() const;
+
+  // World vertices and normals of the posed mesh (the columns method), into reused buffers.
+  void worldVertices(std::vector<Eigen::Vector3d>& v, std::vector<Eigen::Vector3d>& n) const;
+
+ private:
+  std::string name_;
+  TriangleMesh mesh_;
+  std::vector<Eigen::Vector3d> localNormals_;
+  std::unique_ptr<kernels::RayCaster> caster_;
+  Pose pose_;
+  Twist twist_;
+  double mu_, vEps_;
+  Eigen::Vector3d lo_, hi_;
+};
+
+}  // namespace scm

@@ -1,0 +1,25 @@
+#include "engine/errors.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace scm {
+
+void throwInput(const std::string& where, const std::string& field, const std::string& value,
+                const std::string& why) {
+  std::string msg = where.empty() ? std::string() : where + ": ";
+  msg += "field '" + field + "'";
+  if (!value.empty()) msg += " = " + value;
+  msg += ": " + why;
+  throw InputError(msg);
+}
+
+std::string formatValue(double v) {
+  if (std::isnan(v)) return "NaN";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+}  // namespace scm

@@ -1,0 +1,39 @@
+#pragma once
+// Touched-node state (spec §1): the offset h - h0 of every node a body has touched, as
+// fixed-point integers in an OpenVDB tree, so memory follows the touched area and every
+// transfer of soil is exact. Untouched nodes read as offset 0 (h = h0).
+#include <cstdint>
+#include <memory>
+
+namespace scm {
+
+class HeightField {
+ public:
+  static constexpr double kUnit = 1e-8;  // one fixed-point step [m] (10 nm): range +-21 m
+
+  HeightField();
+  ~HeightField();
+  HeightField(HeightField&&) noexcept;
+  HeightField& operator=(HeightField&&) noexcept;
+
+  // Offsets in fixed-point units at global node (i, j).
+  std::int32_t offset(std::int64_t i, std::int64_t j) const;
+  void setOffset(std::int64_t i, std::int64_t j, std::int32_t units);
+
+  // Reads a row-major window of offsets [m] starting at (i0, j0).
+  void readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, double* offsets) const;
+
+  static std::int32_t toUnits(double metres);  // rounds; throws past the +-21 m range
+  static double toMetres(std::int32_t units) { return units * kUnit; }
+
+  std::uint64_t touchedNodes() const;  // nodes holding a stored value
+  std::uint64_t memoryBytes() const;   // the tree's own memory
+  std::int64_t sumUnits() const;       // sum of all offsets (volume bookkeeping)
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace scm

@@ -1,0 +1,68 @@
+#include <algorithm>
+#include <cmath>
+
+#include "engine/step.hpp"
+#include "kernels/centrality.hpp"
+#include "kernels/contact_forces.hpp"
+#include "kernels/patches.hpp"
+
+namespace scm {
+
+void contactForces(const Model& m, World& w, std::size_t b) {
+  const Body& body = w.bodies[b];
+  BodyScratch& s = w.scratch[b];
+  BodyContact& out = w.contacts[b];
+  out = BodyContact{};
+  const std::size_t n = s.field.win.size();
+  if (n == 0) return;
+  s.gamma.resize(n);
+  s.pressure.resize(n);
+  s.force.resize(n);
+
+  out.patches = kernels::labelPatches(s.field, s.patches);
+  out.footprintNodes = s.patches.nodeCount();
+  double largest = 0.0;
+  for (const kernels::Patch& p : s.patches.patches) {
+    out.area += p.area;
+    out.contour += p.contour;
+    if (p.area > largest) {
+      largest = p.area;
+      out.bstar = p.bstar;
+    }
+    const std::uint32_t* nodes = s.patches.order.data() + p.begin;
+    const std::size_t count = p.end - p.begin;
+    if (m.options.centrality == kernels::Centrality::Paper)
+      kernels::centralityMoments(s.field.win, s.field.area, nodes, count, s.gamma);
+    else
+      for (std::size_t k = 0; k < count; ++k) s.gamma[nodes[k]] = 1.0;
+  }
+
+  kernels::BodyMotion motion;
+  motion.reference = body.pose().position;
+  motion.velocity = body.twist().linear;
+  motion.omega = body.twist().angular;
+  const kernels::ContactSoil soil = contactSoil(m.soil, body.mu(), body.vEps());
+  out.contact = kernels::contactForces(s.field, s.patches, s.gamma, soil, m.options.contact, motion, s.pressure,
+                                       s.force);
+
+  // Check after the stage: a non-finite node force becomes a counted warning, not a NaN
+  // resultant that spreads into the driver.
+  for (std::uint32_t k : s.patches.order) {
+    if (!s.force[k].allFinite()) {
+      if (out.nonFinite++ == 0) out.firstNonFinite = k;
+    }
+    out.maxSinkage = std::max(out.maxSinkage, s.field.h0[k] - s.field.zcell[k]);
+  }
+  if (out.nonFinite > 0) {
+    kernels::Wrench clean;
+    for (std::uint32_t k : s.patches.order) {
+      if (!s.force[k].allFinite()) s.force[k].setZero();
+      const Eigen::Vector3d x(s.field.win.x(s.field.win.li(k)), s.field.win.y(s.field.win.lj(k)), s.field.zcell[k]);
+      clean.force += s.force[k];
+      if (x.allFinite()) clean.moment += (x - motion.reference).cross(s.force[k]);
+    }
+    out.contact.total = clean;
+  }
+}
+
+}  // namespace scm

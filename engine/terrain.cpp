@@ -1,0 +1,49 @@
+#include "engine/terrain.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/errors.hpp"
+
+namespace scm {
+
+void validateGrid(const GridSpec& g, const std::string& where) {
+  if (!(std::isfinite(g.spacing) && g.spacing > 0.0))
+    throwInput(where, "terrain.spacing", formatValue(g.spacing), "grid spacing must be a finite number > 0 m");
+  if (!std::isfinite(g.x0)) throwInput(where, "terrain.origin[0]", formatValue(g.x0), "must be finite");
+  if (!std::isfinite(g.y0)) throwInput(where, "terrain.origin[1]", formatValue(g.y0), "must be finite");
+  const std::int64_t limit = std::int64_t(1) << 30;  // VDB coordinates are 32-bit
+  if (g.nx < 2 || g.ny < 2 || g.nx > limit || g.ny > limit)
+    throwInput(where, "terrain.size", std::to_string(g.nx) + " x " + std::to_string(g.ny) + " nodes",
+               "terrain must have between 2 and 2^30 nodes per side");
+}
+
+kernels::Window windowFor(const GridSpec& g, double xlo, double ylo, double xhi, double yhi, int margin) {
+  kernels::Window w;
+  w.d = g.spacing;
+  const std::int64_t ilo = std::max<std::int64_t>(0, std::int64_t(std::floor((xlo - g.x0) / g.spacing)) - margin);
+  const std::int64_t jlo = std::max<std::int64_t>(0, std::int64_t(std::floor((ylo - g.y0) / g.spacing)) - margin);
+  const std::int64_t ihi = std::min<std::int64_t>(g.nx - 1, std::int64_t(std::ceil((xhi - g.x0) / g.spacing)) + margin);
+  const std::int64_t jhi = std::min<std::int64_t>(g.ny - 1, std::int64_t(std::ceil((yhi - g.y0) / g.spacing)) + margin);
+  if (ihi < ilo || jhi < jlo) return w;
+  w.i0 = ilo;
+  w.j0 = jlo;
+  w.nx = int(ihi - ilo + 1);
+  w.ny = int(jhi - jlo + 1);
+  w.x0 = g.x(ilo);
+  w.y0 = g.y(jlo);
+  return w;
+}
+
+void gatherHeights(const GridSpec& g, const BaseSurface& base, const HeightField& field, const kernels::Window& w,
+                   std::vector<double>& h, std::vector<double>& h0) {
+  field.readWindow(w.i0, w.j0, w.nx, w.ny, h.data());
+  for (int lj = 0; lj < w.ny; ++lj)
+    for (int li = 0; li < w.nx; ++li) {
+      const std::size_t n = w.index(li, lj);
+      h0[n] = base.height(w.x(li), w.y(lj));
+      h[n] += h0[n];
+    }
+}
+
+}  // namespace scm

@@ -1,0 +1,49 @@
+#pragma once
+// The mutable half of a simulation (MuJoCo's mjData): the touched soil, the bodies' poses
+// and twists, per-body scratch reused every step, and what the last step measured.
+#include <string>
+#include <vector>
+
+#include "engine/body.hpp"
+#include "engine/height_field.hpp"
+#include "kernels/contact_forces.hpp"
+#include "kernels/footprint.hpp"
+#include "kernels/patches.hpp"
+
+namespace scm {
+
+// What one step measured for one body.
+struct BodyContact {
+  kernels::ContactResult contact;    // resultant force and moment and their parts
+  std::size_t footprintNodes = 0;
+  std::size_t patches = 0;
+  double area = 0.0;                 // sum over patches of A [m^2]
+  double contour = 0.0;              // sum over patches of U [m]
+  double bstar = 0.0;                // b* of the largest patch [m]
+  double maxSinkage = 0.0;           // largest h0 - zb over the footprint [m]
+  double displacedVolume = 0.0;      // soil lowered under the body this step [m^3]
+  std::size_t nonFinite = 0;         // node forces that were NaN/inf and were zeroed
+  std::size_t firstNonFinite = 0;    // global index hint of the first such node
+};
+
+// Per-body buffers, sized on the first steps and reused (no allocation per step after).
+struct BodyScratch {
+  kernels::FootprintField field;
+  kernels::PatchSet patches;
+  std::vector<double> gamma, pressure;
+  std::vector<Eigen::Vector3d> force;
+  std::vector<Eigen::Vector3d> vertices, vertexNormals;  // columns method
+};
+
+struct World {
+  HeightField soil;
+  std::vector<Body> bodies;
+  std::vector<BodyScratch> scratch;   // one per body
+  std::vector<BodyContact> contacts;  // one per body, from the last step
+  double time = 0.0;                  // [s]
+  double displacedTotal = 0.0;        // [m^3] over all steps
+
+  void addBody(Body b);
+};
+
+}  // namespace scm
