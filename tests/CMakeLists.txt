@@ -1,0 +1,10 @@
+# GoogleTest suite: every tests/test_*.cpp joins one executable; ctest sees each test.
+file(GLOB SCM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(scm_tests ${SCM_TEST_SOURCES})
+target_link_libraries(scm_tests PRIVATE scm GTest::gtest_main GTest::gmock OpenVDB::openvdb)
+target_compile_definitions(scm_tests PRIVATE
+  SCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_compile_options(scm_tests PRIVATE ${SCM_WARNINGS})
+include(GoogleTest)
+gtest_discover_tests(scm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
