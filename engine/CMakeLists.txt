@@ -1,6 +1,8 @@
 # The model, its state and the step; uses kernels, knows no file format.
 add_library(scm_engine STATIC
   base_surface.cpp
+  bevameter.cpp
+  identification.cpp
   body.cpp
   errors.cpp
   height_field.cpp

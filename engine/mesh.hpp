@@ -1,6 +1,6 @@
 #pragma once
 // A rigid contact body's surface (spec §2): a triangle mesh in the body frame [m].
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <string>

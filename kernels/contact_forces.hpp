@@ -1,7 +1,7 @@
 #pragma once
 // Pressure (spec §4, eqs (1)-(4)) and contact forces (spec §5, eqs (5)-(7)) per footprint
 // node, and their resultant about the body's reference point, summed in a fixed order.
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "kernels/footprint.hpp"

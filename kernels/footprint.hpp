@@ -5,7 +5,7 @@
 //   rays     one vertical Embree ray per node, a node owns its whole d x d dual cell;
 //   subcell  rays plus refinement rays inside boundary cells, so a node's area is the
 //            covered fraction of its dual cell and the contour is located inside cells.
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 

@@ -2,7 +2,7 @@
 // One Embree BVH per mesh, built once; the body's orientation enters as an instance
 // transform (a ~3 us top-level commit), never as a rebuild. Rays are formed in a frame
 // centred on the body's position so float precision does not depend on where the body is.
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 #include <vector>
