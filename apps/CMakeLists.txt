@@ -1,0 +1,10 @@
+add_executable(scm_cli scm.cpp progress.cpp)
+set_target_properties(scm_cli PROPERTIES OUTPUT_NAME scm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(scm_cli PRIVATE scm CLI11::CLI11)
+target_compile_definitions(scm_cli PRIVATE
+  SCM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  SCM_INSTALLED_SCRIPTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/scm/scripts")
+target_compile_options(scm_cli PRIVATE ${SCM_WARNINGS})
+install(TARGETS scm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scm/scripts
+  FILES_MATCHING PATTERN "*.py")

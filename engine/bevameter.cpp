@@ -50,7 +50,9 @@ BevameterCase runProbeCase(const Soil& soil, const ModelOptions& opt, const Beva
   model.grid.x0 = model.grid.y0 = -double(half) * resolution;  // node (half, half) at the origin
 
   World world;
-  world.addBody(Body("probe", makeProbe(diameter, spec.probeHeight, c.rimSegments, resolution),
+  // Bottom-face vertices every d/2, so that the columns method finds a vertex in every
+  // grid column under the probe (its mesh must be at least as fine as the grid, §8).
+  world.addBody(Body("probe", makeProbe(diameter, spec.probeHeight, c.rimSegments, 0.5 * resolution),
                      std::tan(soil.phi), 0.005));
   const int steps = int(std::lround(spec.maxSinkage / spec.sinkageStep));
   for (int k = 1; k <= steps; ++k) {

@@ -1,0 +1,124 @@
+// scm: run a scene and write its results.
+//   scm run SCENE.json --out DIR [--threads N] [--no-plot]
+// Exit status 0 on success; on bad input one line "scm: error: ..." and status 2.
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "apps/progress.hpp"
+#include "engine/bevameter.hpp"
+#include "engine/errors.hpp"
+#include "engine/press.hpp"
+#include "io/outputs.hpp"
+#include "io/scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Plots are drawn from the CSV by a matplotlib script; a machine without matplotlib
+// still gets every result file, and the summary says the plot is missing.
+std::string drawPlot(const std::string& script, const std::string& dir) {
+  for (const char* base : {SCM_SCRIPTS_DIR, SCM_INSTALLED_SCRIPTS_DIR}) {
+    const fs::path p = fs::path(base) / script;
+    if (!fs::exists(p)) continue;
+    const std::string cmd = "/usr/bin/python3 '" + p.string() + "' '" + dir + "' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) return "ok";
+    return "failed (is python3-matplotlib installed?)";
+  }
+  return "script not found";
+}
+
+int run(const std::string& scenePath, const std::string& out, int threads, bool plot) {
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  const scm::io::SceneSpec scene = scm::io::readScene(scenePath);
+  scm::io::ensureDirectory(out);
+
+  nlohmann::json summary;
+  if (scene.scenario == scm::io::Scenario::Bevameter) {
+    scm::app::Progress bar("bevameter");
+    const scm::BevameterResult r =
+        scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter, std::ref(bar));
+    bar.finish();
+    summary = scm::io::writeBevameterOutputs(out, scene, r);
+    if (plot) {
+      summary["files"]["plot"] = "bevameter.png";
+      summary["plot"] = drawPlot("plot_bevameter.py", out);
+    }
+    std::printf("%-8s %-6s %-7s %9s %9s %9s   (identified vs applied n %.3g kc %.6g kphi %.6g)\n", "method",
+                "probe", "d [m]", "n err", "kc err", "kphi err", scene.model.soil.n, scene.model.soil.kc,
+                scene.model.soil.kphi);
+    for (const auto& id : r.identification)
+      std::printf("%-8s %-6s %-7.4g %+8.3f%% %+8.3f%% %+8.3f%%\n", scm::methodName(id.method), scm::probeName(id.probe),
+                  id.resolution, 100 * (id.identified.n / scene.model.soil.n - 1),
+                  100 * (id.identified.kc / scene.model.soil.kc - 1),
+                  100 * (id.identified.kphi / scene.model.soil.kphi - 1));
+    for (auto& [m, e] : summary["max_force_error"].items())
+      std::printf("max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter.fitMinSinkage, m.c_str(),
+                  100 * e.get<double>());
+  } else {
+    scm::World world;
+    for (const auto& b : scene.bodies) {
+      world.addBody(scm::Body(b.name, b.mesh, b.mu, b.vEps));
+      world.bodies.back().setPose(b.pose);
+      world.bodies.back().setTwist(b.twist);
+    }
+    scm::app::Progress bar("press");
+    const scm::PressResult r = scm::runPress(scene.model, world, scene.dt, scene.steps, std::ref(bar));
+    bar.finish();
+    summary = scm::io::writePressOutputs(out, scene, r, world);
+    for (const auto& b : summary["bodies"])
+      std::printf("%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
+                  b["name"].get<std::string>().c_str(), b["max_sinkage"].get<double>(),
+                  b["final_force"][0].get<double>(), b["final_force"][1].get<double>(),
+                  b["final_force"][2].get<double>(), b["displaced_volume"].get<double>());
+    std::printf("terrain: %llu touched nodes, %.2f bytes per touched node\n",
+                (unsigned long long)summary["terrain"]["touched_nodes"].get<std::uint64_t>(),
+                summary["terrain"]["bytes_per_touched_node"].get<double>());
+  }
+  summary["scene"] = scenePath;
+  summary["name"] = scene.name;
+  summary["soil"] = {{"name", scene.model.soil.name}, {"file", scene.soilFile}};
+  summary["threads"] = threads;
+  summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string path = scm::io::writeSummary(out, summary);
+  std::printf("outputs in %s (summary: %s)\n", out.c_str(), path.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scm: the DLR Soil Contact Model (terramechanics) engine"};
+  app.require_subcommand(1);
+  CLI::App* runCmd = app.add_subcommand("run", "run a scene and write its results");
+  std::string scene, out;
+  int threads = 0;
+  bool noPlot = false;
+  runCmd->add_option("scene", scene, "scene file (JSON)")->required();
+  runCmd->add_option("--out", out, "output folder")->required();
+  runCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  runCmd->add_flag("--no-plot", noPlot, "do not draw plots");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return run(scene, out, threads, !noPlot);
+  } catch (const scm::InputError& e) {
+    std::fprintf(stderr, "scm: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scm: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,157 @@
+#include "io/outputs.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "engine/errors.hpp"
+
+namespace scm::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+nlohmann::json bekker(double n, double kc, double kphi) { return {{"n", n}, {"kc", kc}, {"kphi", kphi}}; }
+
+}  // namespace
+
+void ensureDirectory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throwInput("", "--out", dir, "cannot create output folder: " + ec.message());
+}
+
+std::string writeFileAtomic(const std::string& dir, const std::string& name, const std::string& text) {
+  const fs::path final = fs::path(dir) / name;
+  const fs::path tmp = fs::path(dir) / ("." + name + ".tmp");
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throwInput(tmp.string(), "output", name, "cannot write file");
+  }
+  std::error_code ec;
+  fs::rename(tmp, final, ec);
+  if (ec) throwInput(final.string(), "output", name, "cannot move file into place: " + ec.message());
+  return final.string();
+}
+
+nlohmann::json paperTable2() {
+  // spec §8: applied n = 0.63, kc = 2370, kphi = 63000; values marked "≈" are readings.
+  return nlohmann::json::array({
+      {{"resolution", 0.005}, {"n", 0.6343}, {"kc", 2270.0}, {"kphi", 62620.0}},
+      {{"resolution", 0.0075}, {"n", 0.633}, {"kc", 2357.78}, {"kphi", 63020.0}},
+      {{"resolution", 0.01}, {"n", 0.6323}, {"kc", 2351.0}, {"kphi", 68740.0}},
+  });
+}
+
+nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& scene, const BevameterResult& r) {
+  const Soil& soil = scene.model.soil;
+  std::ostringstream curves;
+  curves << "method,probe,diameter_m,resolution_m,rim_segments,sinkage_m,force_N,ideal_force_N,relative_error,"
+            "area_m2,bstar_m\n";
+  nlohmann::json cases = nlohmann::json::array();
+  nlohmann::json maxErr = nlohmann::json::object();
+  for (const auto& c : r.cases) {
+    for (std::size_t k = 0; k < c.sinkage.size(); ++k)
+      curves << methodName(c.method) << ',' << probeName(c.probe) << ',' << num(c.diameter) << ','
+             << num(c.resolution) << ',' << c.rimSegments << ',' << num(c.sinkage[k]) << ',' << num(c.force[k]) << ','
+             << num(c.ideal[k]) << ',' << num(c.force[k] / c.ideal[k] - 1.0) << ',' << num(c.area[k]) << ','
+             << num(c.bstar[k]) << '\n';
+    cases.push_back({{"method", methodName(c.method)},
+                     {"probe", probeName(c.probe)},
+                     {"diameter", c.diameter},
+                     {"resolution", c.resolution},
+                     {"rim_segments", c.rimSegments},
+                     {"max_force_error", c.maxForceError},
+                     {"displaced_volume", c.displacedVolume}});
+    if (c.probe == ProbeMesh::Fine) {
+      const std::string m = methodName(c.method);
+      maxErr[m] = std::max(maxErr.value(m, 0.0), c.maxForceError);
+    }
+  }
+  writeFileAtomic(dir, "bevameter_curves.csv", curves.str());
+
+  std::ostringstream table;
+  table << "method,probe,resolution_m,n_applied,n_identified,n_error,kc_applied,kc_identified,kc_error,"
+           "kphi_applied,kphi_identified,kphi_error\n";
+  nlohmann::json ident = nlohmann::json::array();
+  for (const auto& id : r.identification) {
+    const BekkerFit& f = id.identified;
+    const double en = f.n / soil.n - 1, ekc = f.kc / soil.kc - 1, ekphi = f.kphi / soil.kphi - 1;
+    table << methodName(id.method) << ',' << probeName(id.probe) << ',' << num(id.resolution) << ',' << num(soil.n)
+          << ',' << num(f.n) << ',' << num(en) << ',' << num(soil.kc) << ',' << num(f.kc) << ',' << num(ekc) << ','
+          << num(soil.kphi) << ',' << num(f.kphi) << ',' << num(ekphi) << '\n';
+    ident.push_back({{"method", methodName(id.method)},
+                     {"probe", probeName(id.probe)},
+                     {"resolution", id.resolution},
+                     {"applied", bekker(soil.n, soil.kc, soil.kphi)},
+                     {"identified", bekker(f.n, f.kc, f.kphi)},
+                     {"relative_error", bekker(en, ekc, ekphi)}});
+  }
+  writeFileAtomic(dir, "identification.csv", table.str());
+  return {{"scenario", "bevameter"},
+          {"identification", ident},
+          {"max_force_error", maxErr},
+          {"cases", cases},
+          {"paper_table2", paperTable2()},
+          {"fit_min_sinkage", scene.bevameter.fitMinSinkage},
+          {"files", {{"curves", "bevameter_curves.csv"}, {"identification", "identification.csv"}}}};
+}
+
+nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
+                                 const World& world) {
+  std::ostringstream csv;
+  csv << "body,time_s,fx_N,fy_N,fz_N,mx_Nm,my_Nm,mz_Nm,sinkage_m,area_m2,bstar_m,displaced_volume_m3,nodes,patches,"
+         "bmin_clamped\n";
+  nlohmann::json bodies = nlohmann::json::array();
+  std::size_t nonFinite = 0;
+  for (std::size_t b = 0; b < r.series.size(); ++b) {
+    double displaced = 0.0, maxSink = 0.0;
+    for (const PressSample& s : r.series[b]) {
+      const auto& F = s.wrench.force;
+      const auto& M = s.wrench.moment;
+      csv << world.bodies[b].name() << ',' << num(s.time) << ',' << num(F.x()) << ',' << num(F.y()) << ','
+          << num(F.z()) << ',' << num(M.x()) << ',' << num(M.y()) << ',' << num(M.z()) << ',' << num(s.sinkage) << ','
+          << num(s.area) << ',' << num(s.bstar) << ',' << num(s.displaced) << ',' << s.nodes << ',' << s.patches
+          << ',' << s.clamped << '\n';
+      displaced += s.displaced;
+      maxSink = std::max(maxSink, s.sinkage);
+      nonFinite += s.nonFinite;
+    }
+    const PressSample last = r.series[b].empty() ? PressSample{} : r.series[b].back();
+    bodies.push_back({{"name", world.bodies[b].name()},
+                      {"final_force", {last.wrench.force.x(), last.wrench.force.y(), last.wrench.force.z()}},
+                      {"final_moment", {last.wrench.moment.x(), last.wrench.moment.y(), last.wrench.moment.z()}},
+                      {"max_sinkage", maxSink},
+                      {"displaced_volume", displaced}});
+  }
+  writeFileAtomic(dir, "series.csv", csv.str());
+  const double touched = double(world.soil.touchedNodes());
+  return {{"scenario", "press"},
+          {"steps", scene.steps},
+          {"dt", scene.dt},
+          {"bodies", bodies},
+          {"volume", {{"displaced", world.displacedTotal}}},
+          {"terrain",
+           {{"spacing", scene.model.grid.spacing},
+            {"nodes", {scene.model.grid.nx, scene.model.grid.ny}},
+            {"touched_nodes", world.soil.touchedNodes()},
+            {"memory_bytes", world.soil.memoryBytes()},
+            {"bytes_per_touched_node", touched > 0 ? double(world.soil.memoryBytes()) / touched : 0.0}}},
+          {"non_finite_node_forces", nonFinite},
+          {"files", {{"series", "series.csv"}}}};
+}
+
+std::string writeSummary(const std::string& dir, const nlohmann::json& summary) {
+  return writeFileAtomic(dir, "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace scm::io

@@ -1,0 +1,31 @@
+#pragma once
+// Result files: CSV for series, JSON for summaries. Every file is written to a temporary
+// name and renamed into place, and summary.json goes last, so a failed run leaves nothing
+// half-written.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/bevameter.hpp"
+#include "engine/press.hpp"
+#include "engine/world.hpp"
+#include "io/scene.hpp"
+
+namespace scm::io {
+
+// Writes text to dir/name atomically; returns the path.
+std::string writeFileAtomic(const std::string& dir, const std::string& name, const std::string& text);
+void ensureDirectory(const std::string& dir);  // InputError naming the folder if impossible
+
+// The paper's Tab. 2 as read in spec §8, for printing beside scm's identification.
+nlohmann::json paperTable2();
+
+// bevameter_curves.csv, identification.csv; returns the summary (not yet written).
+nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& scene, const BevameterResult& r);
+
+// series.csv (one row per body and step); returns the summary (not yet written).
+nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
+                                 const World& world);
+
+std::string writeSummary(const std::string& dir, const nlohmann::json& summary);
+
+}  // namespace scm::io

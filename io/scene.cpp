@@ -1,0 +1,214 @@
+#include "io/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "engine/errors.hpp"
+#include "engine/mesh_generators.hpp"
+#include "io/dem.hpp"
+#include "io/mesh_import.hpp"
+
+namespace scm::io {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string resolve(const std::string& sceneFile, const std::string& rel) {
+  const fs::path p(rel);
+  return p.is_absolute() ? rel : (fs::path(sceneFile).parent_path() / p).lexically_normal().string();
+}
+
+Eigen::Vector3d vec3(const JsonNode& n, const std::string& key, const Eigen::Vector3d& fallback) {
+  if (!n.has(key)) return fallback;
+  const auto v = n.numbers(key, 3, 3);
+  return {v[0], v[1], v[2]};
+}
+
+kernels::FootprintMethod footprintMethod(const JsonNode& n, const std::string& key, const std::string& text) {
+  if (text == "columns") return kernels::FootprintMethod::Columns;
+  if (text == "rays") return kernels::FootprintMethod::Rays;
+  if (text == "subcell") return kernels::FootprintMethod::Subcell;
+  throwInput(n.file, n.field(key), "\"" + text + "\"", "must be one of columns | rays | subcell");
+}
+
+// Generators throw std::invalid_argument on bad sizes; the scene reports the field.
+template <class F>
+TriangleMesh generated(const JsonNode& n, F make) {
+  try {
+    return make();
+  } catch (const std::invalid_argument& e) {
+    throwInput(n.file, n.path, n.string("type"), e.what());
+  }
+}
+
+TriangleMesh readMesh(const JsonNode& n, double spacing) {
+  const std::string type = n.choice("type", {"probe", "plate", "wheel", "grouser_wheel", "file"}, "");
+  TriangleMesh mesh;
+  if (type == "probe") {
+    const double dia = n.positive("diameter");
+    mesh = generated(n, [&] {
+      return makeProbe(dia, n.positive("height", 0.05), n.integer("rim_segments", 256, 3, 1 << 20),
+                       n.positive("spacing", spacing));
+    });
+  } else if (type == "plate") {
+    const auto size = n.numbers("size", 2, 2);
+    mesh = generated(n, [&] { return makePlate(size[0], size[1], n.positive("height", 0.05), n.positive("spacing", spacing)); });
+  } else if (type == "wheel" || type == "grouser_wheel") {
+    const double r = n.positive("radius"), b = n.positive("width");
+    const int segs = n.integer("segments", 360, 3, 1 << 20);
+    const int wsegs = n.integer("width_segments", std::max(1, int(std::ceil(b / spacing))), 1, 1 << 16);
+    if (type == "wheel")
+      mesh = generated(n, [&] { return makeWheel(r, b, segs, wsegs); });
+    else
+      mesh = generated(n, [&] {
+        return makeGrouserWheel(r, b, segs, wsegs, n.integer("grousers", 1, 1 << 12), n.positive("grouser_height"),
+                                n.positive("grouser_thickness"));
+      });
+  } else {
+    MeshImportOptions opt;
+    opt.scale = n.positive("scale", 1.0);
+    opt.up = parseUpAxis(n.string("up_axis", "z"), n.file);
+    return importMesh(resolve(n.file, n.string("path")), opt);
+  }
+  validateMesh(mesh, n.file + " (" + n.path + ")");
+  return mesh;
+}
+
+void readTerrain(const JsonNode& t, Model& m) {
+  m.grid.spacing = t.positive("spacing");
+  const auto size = t.numbers("size", 2, 2);  // [m]
+  for (int k = 0; k < 2; ++k)
+    if (!(size[std::size_t(k)] > 0) || size[std::size_t(k)] / m.grid.spacing > double(1 << 30))
+      throwInput(t.file, t.field("size") + "[" + std::to_string(k) + "]", formatValue(size[std::size_t(k)]),
+                 "terrain size must be > 0 m and at most 2^30 grid spacings");
+  m.grid.nx = std::int64_t(std::floor(size[0] / m.grid.spacing + 1e-9)) + 1;
+  m.grid.ny = std::int64_t(std::floor(size[1] / m.grid.spacing + 1e-9)) + 1;
+  const auto origin = t.has("origin") ? t.numbers("origin", 2, 2) : std::vector<double>{0.0, 0.0};
+  m.grid.x0 = origin[0];
+  m.grid.y0 = origin[1];
+  validateGrid(m.grid, t.file);
+  if (!t.has("base")) {
+    m.base = BaseSurface::flat(0.0);
+    return;
+  }
+  const JsonNode b = t.child("base");
+  const std::string type = b.choice("type", {"flat", "esri_ascii", "png16"}, "flat");
+  if (type == "flat") {
+    m.base = BaseSurface::flat(b.number("z", 0.0));
+  } else if (type == "esri_ascii") {
+    m.base = BaseSurface::dem(readEsriAscii(resolve(b.file, b.string("file"))));
+  } else {
+    PngDemOptions o;
+    o.cell = b.positive("cell");
+    const auto org = b.has("origin") ? b.numbers("origin", 2, 2) : std::vector<double>{0.0, 0.0};
+    o.x0 = org[0];
+    o.y0 = org[1];
+    const auto zr = b.numbers("z_range", 2, 2);
+    o.zmin = zr[0];
+    o.zmax = zr[1];
+    m.base = BaseSurface::dem(readPng16(resolve(b.file, b.string("file")), o));
+  }
+}
+
+void readBevameter(const JsonNode& n, BevameterSpec& s) {
+  s.diameters = n.numbers("diameters", 2, 16);
+  s.resolutions = n.numbers("resolutions", 1, 16);
+  for (std::size_t i = 0; i < s.diameters.size(); ++i)
+    if (!(s.diameters[i] > 0)) throwInput(n.file, n.field("diameters"), formatValue(s.diameters[i]), "must be > 0 m");
+  for (std::size_t i = 0; i < s.resolutions.size(); ++i)
+    if (!(s.resolutions[i] > 0)) throwInput(n.file, n.field("resolutions"), formatValue(s.resolutions[i]), "must be > 0 m");
+  s.methods.clear();
+  for (const auto& m : n.strings("methods")) s.methods.push_back(footprintMethod(n, "methods", m));
+  s.probes.clear();
+  for (const auto& p : n.strings("probes")) {
+    if (p == "fine") s.probes.push_back(ProbeMesh::Fine);
+    else if (p == "paper") s.probes.push_back(ProbeMesh::Paper);
+    else throwInput(n.file, n.field("probes"), "\"" + p + "\"", "must be one of fine | paper");
+  }
+  s.fineRimSegments = n.integer("fine_rim_segments", s.fineRimSegments, 256, 1 << 16);
+  s.probeHeight = n.positive("probe_height", s.probeHeight);
+  s.maxSinkage = n.positive("max_sinkage", s.maxSinkage);
+  s.sinkageStep = n.positive("sinkage_step", s.sinkageStep);
+  s.fitMinSinkage = n.positive("fit_min_sinkage", s.fitMinSinkage);
+  if (s.sinkageStep > s.maxSinkage)
+    throwInput(n.file, n.field("sinkage_step"), formatValue(s.sinkageStep), "must not exceed max_sinkage");
+  if (s.fitMinSinkage >= s.maxSinkage)
+    throwInput(n.file, n.field("fit_min_sinkage"), formatValue(s.fitMinSinkage), "must be below max_sinkage");
+  if (n.has("centre_offset")) {
+    const auto o = n.numbers("centre_offset", 2, 2);
+    s.offsetX = o[0];
+    s.offsetY = o[1];
+  }
+}
+
+}  // namespace
+
+ModelOptions readOptions(const JsonNode& o) {
+  ModelOptions opt;
+  opt.footprint = footprintMethod(o, "footprint", o.string("footprint", "subcell"));
+  opt.subcell.samples = o.integer("subcell_samples", opt.subcell.samples, 1, 16);
+  opt.subcell.bisections = o.integer("subcell_bisections", opt.subcell.bisections, 0, 30);
+  opt.centrality = o.choice("centrality", {"paper", "uniform"}, "paper") == "paper" ? kernels::Centrality::Paper
+                                                                                  : kernels::Centrality::Uniform;
+  opt.contact.direction = o.choice("pressure_direction", {"normal", "vertical"}, "normal") == "normal"
+                              ? kernels::PressureDirection::Normal
+                              : kernels::PressureDirection::Vertical;
+  opt.contact.bulldozing = o.boolean("bulldozing", true);
+  opt.contact.friction = o.boolean("friction", true);
+  opt.deformation = o.boolean("deformation", true);
+  return opt;
+}
+
+SceneSpec readScene(const std::string& path) {
+  const nlohmann::json j = readJsonFile(path);
+  const JsonNode root{j, path, ""};
+  if (!j.is_object()) throwInput(path, "scene", "", "a scene must be a JSON object");
+  SceneSpec s;
+  s.file = path;
+  s.name = root.string("name", fs::path(path).stem().string());
+  s.scenario = root.choice("scenario", {"bevameter", "press"}, "") == "bevameter" ? Scenario::Bevameter : Scenario::Press;
+
+  if (!root.has("soil")) throwInput(path, "soil", "", "required soil (a file path or an object) is missing");
+  if (j.at("soil").is_string()) {
+    s.soilFile = resolve(path, j.at("soil").get<std::string>());
+    s.soil = readSoilFile(s.soilFile);
+  } else {
+    s.soil = readSoil(root.child("soil"));
+  }
+  s.model.soil = s.soil.soil;
+  s.model.options = root.has("options") ? readOptions(root.child("options")) : ModelOptions{};
+
+  if (s.scenario == Scenario::Bevameter) {
+    readBevameter(root.child("bevameter"), s.bevameter);
+    return s;
+  }
+  readTerrain(root.child("terrain"), s.model);
+  s.dt = root.positive("dt");
+  s.steps = root.integer("steps", 1, 100000000);
+  if (!root.has("bodies") || !j.at("bodies").is_array() || j.at("bodies").empty())
+    throwInput(path, "bodies", "", "a press scene needs a non-empty list of bodies");
+  const JsonNode list{j.at("bodies"), path, "bodies"};
+  for (std::size_t i = 0; i < j.at("bodies").size(); ++i) {
+    const JsonNode b = list.element(i);
+    if (!b.j.is_object()) throwInput(path, b.path, "", "a body must be a JSON object");
+    BodySpec body;
+    body.name = b.string("name", "body" + std::to_string(i));
+    body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing);
+    body.pose.position = vec3(b, "position", Eigen::Vector3d::Zero());
+    const Eigen::Vector3d rpy = vec3(b, "orientation_deg", Eigen::Vector3d::Zero()) * kDeg;  // roll, pitch, yaw
+    body.pose.orientation = Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+    body.twist.linear = vec3(b, "velocity", Eigen::Vector3d::Zero());
+    body.twist.angular = vec3(b, "angular_velocity", Eigen::Vector3d::Zero());
+    body.mu = b.number("mu", std::tan(s.model.soil.phi));
+    if (body.mu < 0) throwInput(path, b.field("mu"), formatValue(body.mu), "friction coefficient must be >= 0");
+    body.vEps = b.positive("v_eps", 0.005);
+    s.bodies.push_back(std::move(body));
+  }
+  return s;
+}
+
+}  // namespace scm::io
