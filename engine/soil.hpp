@@ -18,6 +18,7 @@ struct Soil {
 
 // Throws InputError naming `where`, the field and the value for anything outside its
 // physical range: n <= 0 or > 3, phi outside [0, 90 deg), c < 0, kphi <= 0, NaN.
-void validateSoil(const Soil& s, const std::string& where);
+// fieldPrefix (e.g. "soil.") is put before each field name, for soils inline in a scene.
+void validateSoil(const Soil& s, const std::string& where, const std::string& fieldPrefix = "");
 
 }  // namespace scm

@@ -19,7 +19,7 @@ SoilRecord readSoil(const JsonNode& node) {
   s.shearK = node.number("K", s.shearK);
   r.source = node.string("source", "");
   r.confidence = node.string("confidence", "");
-  validateSoil(s, node.path.empty() ? node.file : node.file + " (" + node.path + ")");
+  validateSoil(s, node.file, node.path.empty() ? "" : node.path + ".");
   return r;
 }
 

@@ -8,3 +8,11 @@ target_compile_definitions(scm_tests PRIVATE
 target_compile_options(scm_tests PRIVATE ${SCM_WARNINGS})
 include(GoogleTest)
 gtest_discover_tests(scm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Command-line checks: bad inputs and the bevameter scene's contract (1 vs 2 threads).
+add_test(NAME cli.bad_inputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh $<TARGET_FILE:scm_cli> ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.bevameter_contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bevameter_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli.bad_inputs cli.bevameter_contract PROPERTIES TIMEOUT 600)
