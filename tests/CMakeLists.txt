@@ -16,3 +16,8 @@ add_test(NAME cli.bevameter_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bevameter_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.bad_inputs cli.bevameter_contract PROPERTIES TIMEOUT 600)
+
+# The installed package: find_package(scm) -> scm::scm in a separate project.
+add_test(NAME install.consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 900)

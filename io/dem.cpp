@@ -1,0 +1,374 @@
+#include "io/dem.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <csetjmp>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "engine/errors.hpp"
+
+namespace scm::io {
+
+namespace {
+
+// --- ESRI ASCII ------------------------------------------------------------------------------
+
+std::string lowerCase(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return out;
+}
+
+// Whitespace-separated tokens of the whole file (CRLF files included).
+class Tokens {
+ public:
+  explicit Tokens(const std::string& s) : s_(s) {}
+  bool next(std::string_view& tok) {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    if (pos_ >= s_.size()) return false;
+    const std::size_t start = pos_;
+    while (pos_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    tok = std::string_view(s_).substr(start, pos_ - start);
+    return true;
+  }
+  std::size_t pos() const { return pos_; }
+  void rewind(std::size_t p) { pos_ = p; }
+
+ private:
+  const std::string& s_;
+  std::size_t pos_ = 0;
+};
+
+// Whole-token parse, locale-independent; "nan"/"inf" parse and are rejected by the caller.
+bool parseDouble(std::string_view t, double& out) {
+  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+  if (t.empty()) return false;
+  const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
+  return ec == std::errc() && p == t.data() + t.size();
+}
+
+bool parseInt(std::string_view t, long long& out) {
+  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+  if (t.empty()) return false;
+  const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
+  return ec == std::errc() && p == t.data() + t.size();
+}
+
+std::string readWholeFile(const std::string& path, const char* field) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throwInput(path, field, path, "file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, field, path, "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throwInput(path, field, path, "cannot open file");
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throwInput(path, field, path, "read error");
+  return s;
+}
+
+// --- PNG (libpng) ----------------------------------------------------------------------------
+// libpng reports errors by longjmp. The functions that call setjmp below hold only trivially
+// destructible locals and all state lives in a plain struct owned by the caller, so the jump
+// skips no C++ destructor; the caller turns the saved message into an InputError afterwards.
+
+struct PngCtx {
+  std::FILE* fp = nullptr;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  png_uint_32 width = 0, height = 0;
+  int bitDepth = 0, colorType = 0;
+  std::size_t rowBytes = 0;
+  char msg[256] = {};
+};
+
+void pngError(png_structp png, png_const_charp msg) {
+  auto* ctx = static_cast<PngCtx*>(png_get_error_ptr(png));
+  std::snprintf(ctx->msg, sizeof ctx->msg, "%s", msg ? msg : "libpng error");
+  png_longjmp(png, 1);
+}
+void pngWarning(png_structp, png_const_charp) {}  // warnings are not failures; keep stderr quiet
+
+bool pngReadHeader(PngCtx* c) {
+  if (setjmp(png_jmpbuf(c->png))) return false;
+  png_init_io(c->png, c->fp);
+  png_set_sig_bytes(c->png, 8);
+  png_read_info(c->png, c->info);
+  int interlace = 0, compression = 0, filter = 0;
+  png_get_IHDR(c->png, c->info, &c->width, &c->height, &c->bitDepth, &c->colorType, &interlace, &compression,
+               &filter);
+  png_set_interlace_handling(c->png);  // png_read_image then de-interlaces Adam7
+  png_read_update_info(c->png, c->info);
+  c->rowBytes = png_get_rowbytes(c->png, c->info);
+  return true;
+}
+
+bool pngReadImage(PngCtx* c, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(c->png))) return false;
+  png_read_image(c->png, rows);
+  png_read_end(c->png, nullptr);  // reaches IEND: a truncated file fails here, not silently
+  return true;
+}
+
+bool pngWriteImage(PngCtx* c, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(c->png))) return false;
+  png_init_io(c->png, c->fp);
+  png_set_IHDR(c->png, c->info, c->width, c->height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(c->png, c->info);
+  png_write_image(c->png, rows);
+  png_write_end(c->png, nullptr);
+  return true;
+}
+
+// Releases libpng state and the file on every path out, including after a longjmp.
+struct PngReadGuard {
+  PngCtx& c;
+  ~PngReadGuard() {
+    if (c.png) png_destroy_read_struct(&c.png, c.info ? &c.info : nullptr, nullptr);
+    if (c.fp) std::fclose(c.fp);
+  }
+};
+struct PngWriteGuard {
+  PngCtx& c;
+  ~PngWriteGuard() {
+    if (c.png) png_destroy_write_struct(&c.png, c.info ? &c.info : nullptr);
+    if (c.fp) std::fclose(c.fp);
+  }
+};
+
+// A grid this large is a garbled header, not a DEM: refuse before allocating for it.
+constexpr std::uint64_t kMaxSamples = std::uint64_t(1) << 28;
+
+}  // namespace
+
+scm::ElevationGrid readEsriAscii(const std::string& path) {
+  const std::string text = readWholeFile(path, "dem");
+  Tokens tok(text);
+
+  // Header: keyword/value pairs until the first token that is not a known keyword.
+  static const char* const kKeys[] = {"ncols",     "nrows",     "xllcorner", "xllcenter",
+                                      "yllcorner", "yllcenter", "cellsize",  "nodata_value"};
+  std::map<std::string, std::string> header;
+  for (;;) {
+    const std::size_t at = tok.pos();
+    std::string_view t;
+    if (!tok.next(t)) break;
+    const std::string key = lowerCase(t);
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
+      // A word is a bad keyword; anything else is the first data value (checked there).
+      double dummy;
+      if (std::isalpha(static_cast<unsigned char>(t[0])) && !parseDouble(t, dummy))
+        throwInput(path, "header", std::string(t), "unknown header keyword");
+      tok.rewind(at);
+      break;
+    }
+    if (header.count(key)) throwInput(path, key, std::string(t), "header keyword given twice");
+    std::string_view v;
+    if (!tok.next(v)) throwInput(path, key, "", "header keyword without a value (file ends)");
+    header[key] = std::string(v);
+  }
+
+  auto require = [&](const char* key) -> const std::string& {
+    const auto it = header.find(key);
+    if (it == header.end()) throwInput(path, key, "", "missing header line");
+    return it->second;
+  };
+  auto gridInt = [&](const char* key) {
+    long long n = 0;
+    const std::string& v = require(key);
+    if (!parseInt(v, n) || n < 2 || n > (1 << 30)) throwInput(path, key, v, "must be an integer >= 2");
+    return int(n);
+  };
+  auto finiteHeader = [&](const std::string& key) {
+    double d = 0;
+    const std::string& v = header.at(key);
+    if (!parseDouble(v, d) || !std::isfinite(d)) throwInput(path, key, v, "must be a finite number");
+    return d;
+  };
+  // Cell-centre origin from either the lower-left corner or the lower-left centre.
+  auto origin = [&](const std::string& axis, double cell) {
+    const bool corner = header.count(axis + "llcorner") > 0, centre = header.count(axis + "llcenter") > 0;
+    if (corner && centre)
+      throwInput(path, axis + "llcorner", header.at(axis + "llcorner"), "give " + axis + "llcorner or " + axis +
+                                                                             "llcenter, not both");
+    if (!corner && !centre) throwInput(path, axis + "llcorner", "", "missing header line (or " + axis + "llcenter)");
+    return corner ? finiteHeader(axis + "llcorner") + 0.5 * cell : finiteHeader(axis + "llcenter");
+  };
+
+  scm::ElevationGrid g;
+  g.nx = gridInt("ncols");
+  g.ny = gridInt("nrows");
+  require("cellsize");
+  g.cell = finiteHeader("cellsize");
+  if (!(g.cell > 0)) throwInput(path, "cellsize", header.at("cellsize"), "must be > 0 m");
+  g.x0 = origin("x", g.cell);
+  g.y0 = origin("y", g.cell);
+  const bool hasNodata = header.count("nodata_value") > 0;
+  double nodata = 0;
+  if (hasNodata && !parseDouble(header.at("nodata_value"), nodata))
+    throwInput(path, "NODATA_value", header.at("nodata_value"), "not a number");
+
+  const std::uint64_t count = std::uint64_t(g.nx) * std::uint64_t(g.ny);
+  // Each value needs at least one character and a separator: a shorter file cannot hold them.
+  if (count > kMaxSamples || count > text.size() - std::min(text.size(), tok.pos()))
+    throwInput(path, "ncols x nrows", std::to_string(g.nx) + " x " + std::to_string(g.ny),
+               "the file cannot hold that many values");
+  g.z.assign(count, 0.0);
+  for (int r = 0; r < g.ny; ++r) {
+    const int j = g.ny - 1 - r;  // file runs north to south; grid row 0 is south
+    for (int c = 0; c < g.nx; ++c) {
+      std::string_view t;
+      auto field = [&] { return "row " + std::to_string(r + 1) + " col " + std::to_string(c + 1); };
+      if (!tok.next(t))
+        throwInput(path, field(), "end of file",
+                   "file ends after " + std::to_string(std::uint64_t(r) * g.nx + c) + " of " + std::to_string(count) +
+                       " values");
+      double v = 0;
+      if (!parseDouble(t, v)) throwInput(path, field(), std::string(t), "not a number");
+      if (hasNodata && v == nodata)
+        throwInput(path, field(), std::string(t), "NODATA cell: the base surface must be complete");
+      if (!std::isfinite(v)) throwInput(path, field(), std::string(t), "height must be finite");
+      g.z[std::size_t(j) * std::size_t(g.nx) + std::size_t(c)] = v;
+    }
+  }
+  std::string_view extra;
+  if (tok.next(extra))
+    throwInput(path, "data", std::string(extra), "more values than ncols x nrows (" + std::to_string(count) + ")");
+  return g;
+}
+
+scm::ElevationGrid readPng16(const std::string& path, const PngDemOptions& opt) {
+  if (!std::isfinite(opt.cell) || opt.cell <= 0)
+    throwInput(path, "cell", formatValue(opt.cell), "pixel size must be a finite number > 0 m");
+  if (!std::isfinite(opt.x0)) throwInput(path, "x0", formatValue(opt.x0), "must be finite");
+  if (!std::isfinite(opt.y0)) throwInput(path, "y0", formatValue(opt.y0), "must be finite");
+  if (!std::isfinite(opt.zmin)) throwInput(path, "zmin", formatValue(opt.zmin), "must be finite");
+  if (!std::isfinite(opt.zmax)) throwInput(path, "zmax", formatValue(opt.zmax), "must be finite");
+  if (opt.zmax < opt.zmin)
+    throwInput(path, "zmax", formatValue(opt.zmax), "must be >= zmin = " + formatValue(opt.zmin));
+
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throwInput(path, "dem", path, "file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, "dem", path, "not a regular file");
+
+  PngCtx c;
+  PngReadGuard guard{c};
+  c.fp = std::fopen(path.c_str(), "rb");
+  if (!c.fp) throwInput(path, "dem", path, "cannot open file");
+  png_byte sig[8] = {};
+  if (std::fread(sig, 1, 8, c.fp) != 8 || png_sig_cmp(sig, 0, 8) != 0)
+    throwInput(path, "dem", path, "not a PNG file");
+  c.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, pngError, pngWarning);
+  if (!c.png) throwInput(path, "dem", path, "libpng: cannot create read struct");
+  c.info = png_create_info_struct(c.png);
+  if (!c.info) throwInput(path, "dem", path, "libpng: cannot create info struct");
+  if (!pngReadHeader(&c)) throwInput(path, "dem", path, std::string("libpng: ") + c.msg);
+
+  if (c.bitDepth != 16 || c.colorType != PNG_COLOR_TYPE_GRAY)
+    throwInput(path, "png format",
+               "bit depth " + std::to_string(c.bitDepth) + ", colour type " + std::to_string(c.colorType),
+               "16-bit greyscale PNG required");
+  if (c.width < 2) throwInput(path, "width", std::to_string(c.width), "must be >= 2 pixels");
+  if (c.height < 2) throwInput(path, "height", std::to_string(c.height), "must be >= 2 pixels");
+  const std::uint64_t count = std::uint64_t(c.width) * std::uint64_t(c.height);
+  if (count > kMaxSamples)
+    throwInput(path, "width x height", std::to_string(c.width) + " x " + std::to_string(c.height),
+               "image too large for a DEM");
+  if (c.rowBytes != std::size_t(c.width) * 2)
+    throwInput(path, "png format", std::to_string(c.rowBytes) + " bytes per row", "unexpected row size");
+
+  std::vector<png_byte> pixels(std::size_t(c.height) * c.rowBytes);
+  std::vector<png_bytep> rows(c.height);
+  for (png_uint_32 r = 0; r < c.height; ++r) rows[r] = pixels.data() + std::size_t(r) * c.rowBytes;
+  if (!pngReadImage(&c, rows.data())) throwInput(path, "dem", path, std::string("libpng: ") + c.msg);
+
+  scm::ElevationGrid g;
+  g.nx = int(c.width);
+  g.ny = int(c.height);
+  g.x0 = opt.x0;
+  g.y0 = opt.y0;
+  g.cell = opt.cell;
+  g.z.resize(count);
+  const double step = (opt.zmax - opt.zmin) / 65535.0;  // [m per grey level]
+  for (int r = 0; r < g.ny; ++r) {
+    const png_byte* row = rows[std::size_t(r)];
+    const int j = g.ny - 1 - r;  // row 0 is north
+    for (int i = 0; i < g.nx; ++i) {
+      const unsigned v = (unsigned(row[2 * i]) << 8) | unsigned(row[2 * i + 1]);  // PNG is big-endian
+      g.z[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)] = opt.zmin + v * step;
+    }
+  }
+  return g;
+}
+
+void writePng16(const std::string& path, const scm::ElevationGrid& g, double zmin, double zmax) {
+  if (!std::isfinite(zmin)) throwInput(path, "zmin", formatValue(zmin), "must be finite");
+  if (!std::isfinite(zmax)) throwInput(path, "zmax", formatValue(zmax), "must be finite");
+  if (zmax < zmin) throwInput(path, "zmax", formatValue(zmax), "must be >= zmin = " + formatValue(zmin));
+  if (g.nx < 2 || g.ny < 2)
+    throwInput(path, "grid", std::to_string(g.nx) + " x " + std::to_string(g.ny), "needs at least 2 x 2 samples");
+  const std::uint64_t count = std::uint64_t(g.nx) * std::uint64_t(g.ny);
+  if (count > kMaxSamples) throwInput(path, "grid", std::to_string(count) + " samples", "grid too large for a PNG DEM");
+  if (g.z.size() != count)
+    throwInput(path, "grid.z", std::to_string(g.z.size()) + " values", "expected nx * ny = " + std::to_string(count));
+
+  // Quantise first, so a bad height throws before the file is touched.
+  const double range = zmax - zmin;  // [m]
+  const double tol = 1e-9 * std::max({range, std::abs(zmin), std::abs(zmax), 1.0});  // rounding slack [m]
+  const std::size_t rowBytes = std::size_t(g.nx) * 2;
+  std::vector<png_byte> pixels(std::size_t(g.ny) * rowBytes);
+  std::vector<png_bytep> rows(std::size_t(g.ny));
+  for (int r = 0; r < g.ny; ++r) {
+    rows[std::size_t(r)] = pixels.data() + std::size_t(r) * rowBytes;
+    const int j = g.ny - 1 - r;  // row 0 is north
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = std::size_t(j) * std::size_t(g.nx) + std::size_t(i);
+      const double z = g.z[k];
+      if (!std::isfinite(z) || z < zmin - tol || z > zmax + tol)
+        throwInput(path, "z[" + std::to_string(k) + "]", formatValue(z),
+                   "height outside [zmin, zmax] = [" + formatValue(zmin) + ", " + formatValue(zmax) + "] m");
+      const double t = range > 0 ? std::clamp((z - zmin) / range, 0.0, 1.0) : 0.0;
+      const unsigned v = unsigned(std::lround(t * 65535.0));
+      rows[std::size_t(r)][2 * i] = png_byte(v >> 8);
+      rows[std::size_t(r)][2 * i + 1] = png_byte(v & 0xff);
+    }
+  }
+
+  PngCtx c;
+  c.width = png_uint_32(g.nx);
+  c.height = png_uint_32(g.ny);
+  bool ok = false;
+  {
+    PngWriteGuard guard{c};
+    c.fp = std::fopen(path.c_str(), "wb");
+    if (!c.fp) throwInput(path, "png", path, "cannot open file for writing");
+    c.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &c, pngError, pngWarning);
+    if (!c.png) throwInput(path, "png", path, "libpng: cannot create write struct");
+    c.info = png_create_info_struct(c.png);
+    if (!c.info) throwInput(path, "png", path, "libpng: cannot create info struct");
+    ok = pngWriteImage(&c, rows.data());
+    if (ok) {
+      ok = std::fflush(c.fp) == 0 && !std::ferror(c.fp);
+      if (!ok) std::snprintf(c.msg, sizeof c.msg, "write error");
+    }
+  }
+  if (!ok) {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);  // leave no half-written DEM behind
+    throwInput(path, "png", path, std::string("cannot write PNG: ") + c.msg);
+  }
+}
+
+}  // namespace scm::io

@@ -1,0 +1,72 @@
+// The same scene gives bit-identical forces and terrain on 1 and on 2 threads: every
+// reduction is ordered (spec §4-5, DEVELOPERS.md).
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <numbers>
+
+#include "engine/mesh_generators.hpp"
+#include "engine/press.hpp"
+
+namespace {
+
+struct Trace {
+  std::vector<double> values;  // every force and moment component of every step
+  std::int64_t soilUnits = 0;
+};
+
+Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  scm::Model m;
+  m.soil.n = 1.1;
+  m.soil.kc = 990;
+  m.soil.kphi = 1528430;
+  m.soil.c = 1040;
+  m.soil.phi = m.soil.repose = 28 * std::numbers::pi / 180;
+  m.grid.spacing = 0.005;
+  m.grid.nx = m.grid.ny = 401;
+  m.grid.x0 = m.grid.y0 = -1.0;
+  m.options.footprint = method;
+  scm::World w;
+  // A plate tilted 20 degrees, dragged sideways and pressed down (friction, bulldozing).
+  w.addBody(scm::Body("plate", scm::makePlate(0.2, 0.1, 0.03, 0.005), 0.5, 0.005));
+  scm::Pose p;
+  p.position = {-0.5, -0.4, 0.01};
+  p.orientation = Eigen::AngleAxisd(20 * std::numbers::pi / 180, Eigen::Vector3d::UnitY());
+  w.bodies[0].setPose(p);
+  w.bodies[0].setTwist({Eigen::Vector3d(0.2, 0.05, -0.1), Eigen::Vector3d::Zero()});
+  // A grousered wheel rolling at slip (several patches per step).
+  w.addBody(scm::Body("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
+  scm::Pose q;
+  q.position = {0.2, 0.3, 0.15};
+  w.bodies[1].setPose(q);
+  w.bodies[1].setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0, 0)});
+  const scm::PressResult r = scm::runPress(m, w, 0.02, 25);
+  Trace out;
+  for (const auto& series : r.series)
+    for (const auto& s : series)
+      for (int k = 0; k < 3; ++k) {
+        out.values.push_back(s.wrench.force[k]);
+        out.values.push_back(s.wrench.moment[k]);
+      }
+  out.soilUnits = w.soil.sumUnits();
+  return out;
+}
+
+}  // namespace
+
+TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalForcesAndTerrain) {
+  for (auto method : {scm::kernels::FootprintMethod::Subcell, scm::kernels::FootprintMethod::Rays,
+                      scm::kernels::FootprintMethod::Columns}) {
+    const Trace a = dragPlateAndRollWheel(1, method), b = dragPlateAndRollWheel(2, method);
+    ASSERT_EQ(a.values.size(), b.values.size());
+    bool anyForce = false;
+    for (std::size_t k = 0; k < a.values.size(); ++k) {
+      EXPECT_EQ(a.values[k], b.values[k]) << "component " << k;  // exact, not near
+      anyForce = anyForce || a.values[k] != 0.0;
+    }
+    EXPECT_TRUE(anyForce);
+    EXPECT_EQ(a.soilUnits, b.soilUnits);
+    EXPECT_NE(a.soilUnits, 0);
+  }
+}
