@@ -1,5 +1,6 @@
 #include "io/outputs.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -81,14 +82,22 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
 
   std::ostringstream table;
   table << "method,probe,resolution_m,n_applied,n_identified,n_error,kc_applied,kc_identified,kc_error,"
-           "kphi_applied,kphi_identified,kphi_error\n";
+           "kphi_applied,kphi_identified,kphi_error,paper_n,paper_kc,paper_kphi\n";
+  const nlohmann::json paper = paperTable2();
   nlohmann::json ident = nlohmann::json::array();
   for (const auto& id : r.identification) {
     const BekkerFit& f = id.identified;
     const double en = f.n / soil.n - 1, ekc = f.kc / soil.kc - 1, ekphi = f.kphi / soil.kphi - 1;
     table << methodName(id.method) << ',' << probeName(id.probe) << ',' << num(id.resolution) << ',' << num(soil.n)
           << ',' << num(f.n) << ',' << num(en) << ',' << num(soil.kc) << ',' << num(f.kc) << ',' << num(ekc) << ','
-          << num(soil.kphi) << ',' << num(f.kphi) << ',' << num(ekphi) << '\n';
+          << num(soil.kphi) << ',' << num(f.kphi) << ',' << num(ekphi);
+    // The paper's Tab. 2 row at the same resolution, where it has one.
+    std::string paperRow = ",,,";
+    for (const auto& row : paper)
+      if (std::abs(row["resolution"].get<double>() - id.resolution) < 1e-9)
+        paperRow = "," + num(row["n"].get<double>()) + "," + num(row["kc"].get<double>()) + "," +
+                   num(row["kphi"].get<double>());
+    table << paperRow << '\n';
     ident.push_back({{"method", methodName(id.method)},
                      {"probe", probeName(id.probe)},
                      {"resolution", id.resolution},
