@@ -15,7 +15,10 @@ add_test(NAME cli.bad_inputs
 add_test(NAME cli.bevameter_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bevameter_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(cli.bad_inputs cli.bevameter_contract PROPERTIES TIMEOUT 600)
+add_test(NAME cli.press_scenes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/press_scenes.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli.bad_inputs cli.bevameter_contract cli.press_scenes PROPERTIES TIMEOUT 600)
 
 # The installed package: find_package(scm) -> scm::scm in a separate project.
 add_test(NAME install.consumer

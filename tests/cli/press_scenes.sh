@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Every press scene in datasets/scenes runs, writes its series and a summary whose numbers
+# are finite, and the 10 km terrain costs kilobytes, not terabytes.
+# Usage: press_scenes.sh SCM_BINARY SOURCE_DIR WORK_DIR
+set -eu
+scm="$1"; src="$2"; work="$3/press_scenes"
+rm -rf "$work"
+n=0
+for scene in "$src"/datasets/scenes/*.json; do
+  grep -q '"scenario": "press"' "$scene" || continue
+  name=$(basename "$scene" .json)
+  "$scm" run "$scene" --out "$work/$name" --no-plot >/dev/null
+  python3 - "$work/$name" "$name" <<'PY'
+import csv, json, math, sys
+out, name = sys.argv[1], sys.argv[2]
+s = json.load(open(f"{out}/summary.json"))
+rows = list(csv.DictReader(open(f"{out}/series.csv")))
+assert rows, name
+for r in rows:
+    for k, v in r.items():
+        if k != "body":
+            assert math.isfinite(float(v)), (name, k, v)
+assert s["non_finite_node_forces"] == 0, name
+for b in s["bodies"]:
+    assert b["max_sinkage"] > 0 and b["displaced_volume"] > 0, (name, b)
+    assert b["final_force"][2] > 0, (name, b)
+t = s["terrain"]
+assert t["touched_nodes"] > 0
+if name == "probe-10km-terrain":
+    assert t["nodes"] == [1000001, 1000001]
+    assert t["memory_bytes"] < 4 << 20, t
+print(f"{name}: ok, touched {t['touched_nodes']}, {t['bytes_per_touched_node']:.0f} B/touched node")
+PY
+  n=$((n+1))
+done
+[ "$n" -ge 3 ]
+echo "$n passed, 0 failed"
