@@ -52,8 +52,19 @@ void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-// Extrudes a closed profile in the x-z plane (star-shaped about the origin) along y.
-TriangleMesh extrudeProfile(const std::vector<std::pair<double, double>>& profile, double width, int widthSegments) {
+// Triangles of the side caps, as indices into the profile; index == profile.size() is
+// the centre (the axis).
+using CapTriangles = std::vector<std::array<std::size_t, 3>>;
+
+CapTriangles fanCap(std::size_t np) {
+  CapTriangles cap;
+  for (std::size_t k = 0; k < np; ++k) cap.push_back({np, k, (k + 1) % np});
+  return cap;
+}
+
+// Extrudes a closed counter-clockwise profile in the x-z plane along y, closed by caps.
+TriangleMesh extrudeProfile(const std::vector<std::pair<double, double>>& profile, double width, int widthSegments,
+                            const CapTriangles& cap) {
   TriangleMesh m;
   const std::size_t np = profile.size();
   std::vector<std::vector<std::uint32_t>> layers(std::size_t(widthSegments) + 1);
@@ -65,8 +76,11 @@ TriangleMesh extrudeProfile(const std::vector<std::pair<double, double>>& profil
     for (std::size_t k = 0; k < np; ++k) {
       const std::uint32_t a = layers[std::size_t(s)][k], b = layers[std::size_t(s)][(k + 1) % np];
       const std::uint32_t c = layers[std::size_t(s) + 1][(k + 1) % np], d = layers[std::size_t(s) + 1][k];
-      const Eigen::Vector3d mid = 0.25 * (m.vertices[a] + m.vertices[b] + m.vertices[c] + m.vertices[d]);
-      const Eigen::Vector3d out(mid.x(), 0.0, mid.z());
+      // Outward normal of the profile edge (counter-clockwise in x-z): the edge turned by
+      // -90 degrees. Radial guesses fail on a grouser's flanks, whose normal is tangential.
+      const auto& [x0, z0] = profile[k];
+      const auto& [x1, z1] = profile[(k + 1) % np];
+      const Eigen::Vector3d out(z1 - z0, 0.0, -(x1 - x0));
       addTriangle(m, a, b, c, out);
       addTriangle(m, a, c, d, out);
     }
@@ -74,8 +88,8 @@ TriangleMesh extrudeProfile(const std::vector<std::pair<double, double>>& profil
     const auto& layer = layers[side == 0 ? 0 : std::size_t(widthSegments)];
     const double y = side == 0 ? -0.5 * width : 0.5 * width;
     const std::uint32_t centre = addVertex(m, 0.0, y, 0.0);
-    for (std::size_t k = 0; k < np; ++k)
-      addTriangle(m, centre, layer[k], layer[(k + 1) % np], Eigen::Vector3d(0, side == 0 ? -1 : 1, 0));
+    auto id = [&](std::size_t k) { return k == np ? centre : layer[k]; };
+    for (const auto& t : cap) addTriangle(m, id(t[0]), id(t[1]), id(t[2]), Eigen::Vector3d(0, side == 0 ? -1 : 1, 0));
   }
   return m;
 }
@@ -154,7 +168,7 @@ TriangleMesh makeWheel(double radius, double width, int segments, int widthSegme
     const double a = kTau * k / segments;
     profile.emplace_back(radius * std::cos(a), radius * std::sin(a));
   }
-  return extrudeProfile(profile, width, widthSegments);
+  return extrudeProfile(profile, width, widthSegments, fanCap(profile.size()));
 }
 
 TriangleMesh makeGrouserWheel(double radius, double width, int segments, int widthSegments, int count,
@@ -168,15 +182,28 @@ TriangleMesh makeGrouserWheel(double radius, double width, int segments, int wid
   const int arcSegs = std::max(1, segments / count);
   std::vector<std::pair<double, double>> profile;
   auto at = [&](double r, double a) { profile.emplace_back(r * std::cos(a), r * std::sin(a)); };
+  // Caps: a fan from the axis over the rim points, and two triangles per grouser block
+  // (a fan over the grouser tops would have zero-area triangles along the radial flanks).
+  std::vector<std::size_t> rim;
+  CapTriangles cap;
   for (int g = 0; g < count; ++g) {
     const double c = g * pitch;
+    const std::size_t b = profile.size();
     at(radius, c - half);
     at(radius + grouserHeight, c - half);
     at(radius + grouserHeight, c + half);
     at(radius, c + half);
-    for (int k = 1; k < arcSegs; ++k) at(radius, c + half + (pitch - 2 * half) * k / arcSegs);
+    cap.push_back({b, b + 1, b + 2});
+    cap.push_back({b, b + 2, b + 3});
+    rim.push_back(b);
+    rim.push_back(b + 3);
+    for (int k = 1; k < arcSegs; ++k) {
+      rim.push_back(profile.size());
+      at(radius, c + half + (pitch - 2 * half) * k / arcSegs);
+    }
   }
-  return extrudeProfile(profile, width, widthSegments);
+  for (std::size_t k = 0; k < rim.size(); ++k) cap.push_back({profile.size(), rim[k], rim[(k + 1) % rim.size()]});
+  return extrudeProfile(profile, width, widthSegments, cap);
 }
 
 }  // namespace scm
