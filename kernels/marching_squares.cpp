@@ -49,11 +49,14 @@ CellCut cutCell(const Vec2 corner[4], const bool in[4], const Vec2 cross[4], boo
       ++nc;
     }
   }
+  // Shoelace about the cell's first corner: with world coordinates (10 km out) the products
+  // x*y would cancel to ~1e-8 m^2, more than a 2.5 mm sub-cell's area error budget.
+  const Vec2 o = corner[0];
   double twice = 0.0;
   for (int k = 0; k < m; ++k) {
-    const Vec2& p = poly[k];
-    const Vec2& q = poly[(k + 1) % m];
-    twice += p.x * q.y - q.x * p.y;
+    const double px = poly[k].x - o.x, py = poly[k].y - o.y;
+    const double qx = poly[(k + 1) % m].x - o.x, qy = poly[(k + 1) % m].y - o.y;
+    twice += px * qy - qx * py;
   }
   return {0.5 * std::abs(twice), nc == 2 ? dist(cuts[0], cuts[1]) : 0.0};
 }

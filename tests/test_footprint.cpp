@@ -1,0 +1,241 @@
+// Footprint geometry through the engine (spec §3, §4, §8): a flat bevameter probe of
+// diameter 0.15 m pressed 0.02 m into flat soil. With the subcell method the area is
+// pi r^2 within 1 % and b* = r within 2 % at every grid offset and resolution; the columns
+// and rays baselines are measured and reported, not held to that bar. A 1-thread and a
+// 2-thread run give the same bits.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/body.hpp"
+#include "engine/mesh_generators.hpp"
+#include "engine/model.hpp"
+#include "engine/step.hpp"
+#include "engine/world.hpp"
+
+namespace scm {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDiameter = 0.15, kRadius = 0.5 * kDiameter, kSink = 0.02;
+
+// DLR soil simulant A (spec §9).
+Soil dlrA() {
+  Soil s;
+  s.name = "DLR-A";
+  s.n = 0.63;
+  s.kc = 2370;
+  s.kphi = 63000;
+  s.c = 880;
+  s.phi = 24.8 * kPi / 180;
+  s.repose = s.phi;
+  s.bMin = 0.02;
+  return s;
+}
+
+Model probeModel(kernels::FootprintMethod method, double d) {
+  Model m;
+  m.soil = dlrA();
+  m.grid.spacing = d;
+  m.grid.x0 = -0.6;  // node at x = 0, y = 0 (within rounding)
+  m.grid.y0 = -0.6;
+  m.grid.nx = std::int64_t(std::llround(1.2 / d)) + 1;
+  m.grid.ny = m.grid.nx;
+  m.base = BaseSurface::flat(0.0);
+  m.options.footprint = method;
+  m.options.deformation = false;
+  return m;
+}
+
+struct Measured {
+  double area = 0, contour = 0, bstar = 0;
+  std::size_t patches = 0, nodes = 0;
+  kernels::Wrench total;
+  std::vector<double> nodeArea, nodeContour;
+};
+
+// The probe (256 rim segments, interior spacing = grid spacing) with its bottom kSink below
+// the soil surface z = 0 and its centre at (cx, cy).
+Measured pressProbe(kernels::FootprintMethod method, double d, double cx, double cy) {
+  const Model m = probeModel(method, d);
+  World w;
+  w.addBody(Body("probe", makeProbe(kDiameter, 0.05, 256, d), std::tan(m.soil.phi), 0.005));
+  Pose pose;
+  pose.position = {cx, cy, -kSink};
+  w.bodies[0].setPose(pose);
+  detectFootprint(m, w, 0);
+  contactForces(m, w, 0);
+  const BodyContact& c = w.contacts[0];
+  Measured r;
+  r.area = c.area;
+  r.contour = c.contour;
+  r.bstar = c.bstar;
+  r.patches = c.patches;
+  r.nodes = c.footprintNodes;
+  r.total = c.contact.total;
+  r.nodeArea = w.scratch[0].field.area;
+  r.nodeContour = w.scratch[0].field.contour;
+  return r;
+}
+
+double areaError(const Measured& r) { return (r.area - kPi * kRadius * kRadius) / (kPi * kRadius * kRadius); }
+double bstarError(const Measured& r) { return (r.bstar - kRadius) / kRadius; }
+
+const char* methodName(kernels::FootprintMethod m) {
+  switch (m) {
+    case kernels::FootprintMethod::Columns: return "columns";
+    case kernels::FootprintMethod::Rays: return "rays";
+    case kernels::FootprintMethod::Subcell: return "subcell";
+  }
+  return "?";
+}
+
+std::string key(const char* method, const char* what, double d, int offset = -1) {
+  std::ostringstream s;
+  s << method << "_" << what << "_d" << d * 1000 << "mm";
+  if (offset >= 0) s << "_offset" << offset;
+  return s.str();
+}
+
+void report(const char* method, double d, int offset, double cx, double cy, const Measured& r) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "[footprint " << method << " d=" << d * 1000 << " mm offset (" << cx * 1000 << ", " << cy * 1000
+    << ") mm] area err " << 100 * areaError(r) << " %, b* err " << 100 * bstarError(r) << " %, patches "
+    << r.patches << ", Fz " << r.total.force.z() << " N\n";
+  std::cout << s.str();
+  ::testing::Test::RecordProperty(key(method, "area_err", d, offset), std::to_string(areaError(r)));
+  ::testing::Test::RecordProperty(key(method, "bstar_err", d, offset), std::to_string(bstarError(r)));
+}
+
+// The ideal flat-probe force F = pi r^2 (kc/r + kphi) z^n (spec §8; 142.2 N at 0.02 m).
+double idealForce() {
+  const Soil s = dlrA();
+  return kPi * kRadius * kRadius * (s.kc / kRadius + s.kphi) * std::pow(kSink, s.n);
+}
+
+TEST(Footprint, SubcellProbeAreaAndBstar) {
+  const double d = 0.01, cx = 0.0013, cy = 0.0007;
+  const Measured r = pressProbe(kernels::FootprintMethod::Subcell, d, cx, cy);
+  report("subcell", d, -1, cx, cy, r);
+  ASSERT_EQ(r.patches, 1u);
+  EXPECT_NEAR(areaError(r), 0.0, 0.01);
+  EXPECT_NEAR(bstarError(r), 0.0, 0.02);
+  // A flat probe: centrality has unit area-weighted mean, so F = A (kc/b* + kphi) z^n.
+  const Soil s = dlrA();
+  const double F = r.area * (s.kc / r.bstar + s.kphi) * std::pow(kSink, s.n);
+  EXPECT_NEAR(r.total.force.z(), F, 1e-6 * F);
+  EXPECT_NEAR(r.total.force.z(), idealForce(), 0.01 * idealForce());
+  EXPECT_NEAR(r.total.force.x(), 0.0, 1e-9 * F);  // flat bottom: the normal is vertical
+  EXPECT_NEAR(r.total.force.y(), 0.0, 1e-9 * F);
+}
+
+// The baselines: errors measured and reported; only sanity is asserted.
+TEST(Footprint, ColumnsAndRaysReported) {
+  const double d = 0.01, cx = 0.0013, cy = 0.0007;
+  for (kernels::FootprintMethod method : {kernels::FootprintMethod::Columns, kernels::FootprintMethod::Rays}) {
+    const Measured r = pressProbe(method, d, cx, cy);
+    report(methodName(method), d, -1, cx, cy, r);
+    EXPECT_TRUE(std::isfinite(r.area)) << methodName(method);
+    EXPECT_TRUE(std::isfinite(r.bstar)) << methodName(method);
+    EXPECT_TRUE(r.total.force.allFinite()) << methodName(method);
+    EXPECT_GE(r.patches, 1u) << methodName(method);
+    EXPECT_NEAR(areaError(r), 0.0, 0.30) << methodName(method);
+  }
+}
+
+TEST(Footprint, SubcellAtManyOffsetsAndSpacings) {
+  std::mt19937_64 rng(314159);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (double d : {0.005, 0.0075, 0.01}) {
+    double worstA = 0, worstB = 0;
+    for (int k = 0; k < 6; ++k) {
+      // Offsets of the probe centre from a grid node, anywhere in the cell.
+      const double cx = k == 0 ? 0.0013 : d * u(rng), cy = k == 0 ? 0.0007 : d * u(rng);
+      const Measured r = pressProbe(kernels::FootprintMethod::Subcell, d, cx, cy);
+      report("subcell", d, k, cx, cy, r);
+      ASSERT_EQ(r.patches, 1u) << "d " << d << " offset " << k;
+      EXPECT_NEAR(areaError(r), 0.0, 0.01) << "d " << d << " offset (" << cx << ", " << cy << ")";
+      EXPECT_NEAR(bstarError(r), 0.0, 0.02) << "d " << d << " offset (" << cx << ", " << cy << ")";
+      worstA = std::max(worstA, std::abs(areaError(r)));
+      worstB = std::max(worstB, std::abs(bstarError(r)));
+    }
+    std::cout << "[footprint subcell d=" << d * 1000 << " mm] worst |area err| " << 100 * worstA
+              << " %, worst |b* err| " << 100 * worstB << " %\n";
+    RecordProperty(key("subcell", "worst_area_err", d), std::to_string(worstA));
+    RecordProperty(key("subcell", "worst_bstar_err", d), std::to_string(worstB));
+  }
+}
+
+// The baselines at the other spacings, reported for the speed/accuracy trade.
+TEST(Footprint, BaselinesAtSpacingsReported) {
+  for (double d : {0.005, 0.0075}) {
+    for (kernels::FootprintMethod method : {kernels::FootprintMethod::Columns, kernels::FootprintMethod::Rays}) {
+      const Measured r = pressProbe(method, d, 0.0013, 0.0007);
+      report(methodName(method), d, -1, 0.0013, 0.0007, r);
+      EXPECT_TRUE(std::isfinite(r.area) && std::isfinite(r.bstar));
+      EXPECT_NEAR(areaError(r), 0.0, 0.30) << methodName(method) << " d " << d;
+    }
+  }
+}
+
+// Far from the terrain origin the footprint is the same (spec §3: rays are formed in the
+// body's frame, cell areas about a local origin).
+TEST(Footprint, SubcellFarFromOrigin) {
+  const double d = 0.01;
+  const Measured nearO = pressProbe(kernels::FootprintMethod::Subcell, d, 0.0013, 0.0007);
+  Model m = probeModel(kernels::FootprintMethod::Subcell, d);
+  m.grid.x0 = 20000.0 - 0.6;  // 20 km out: float32 would have 2 mm steps there
+  m.grid.y0 = -15000.0 - 0.6;
+  World w;
+  w.addBody(Body("probe", makeProbe(kDiameter, 0.05, 256, d), 0.5, 0.005));
+  Pose pose;
+  pose.position = {20000.0013, -14999.9993, -kSink};
+  w.bodies[0].setPose(pose);
+  detectFootprint(m, w, 0);
+  contactForces(m, w, 0);
+  const BodyContact& c = w.contacts[0];
+  std::cout << "[footprint far] area rel diff " << (c.area - nearO.area) / nearO.area << ", b* rel diff "
+            << (c.bstar - nearO.bstar) / nearO.bstar << "\n";
+  EXPECT_NEAR(c.area, nearO.area, 1e-6 * nearO.area);
+  EXPECT_NEAR(c.bstar, nearO.bstar, 1e-6 * nearO.bstar);
+  EXPECT_NEAR(c.contact.total.force.z(), nearO.total.force.z(), 1e-6 * nearO.total.force.z());
+}
+
+TEST(Footprint, SameBitsOnOneAndTwoThreads) {
+  const double d = 0.01;
+  for (kernels::FootprintMethod method :
+       {kernels::FootprintMethod::Subcell, kernels::FootprintMethod::Rays, kernels::FootprintMethod::Columns}) {
+    Measured one, two;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = pressProbe(method, d, 0.0013, 0.0007);
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two = pressProbe(method, d, 0.0013, 0.0007);
+    }
+    const char* name = methodName(method);
+    EXPECT_EQ(std::memcmp(&one.area, &two.area, sizeof(double)), 0) << name;
+    EXPECT_EQ(std::memcmp(&one.contour, &two.contour, sizeof(double)), 0) << name;
+    EXPECT_EQ(std::memcmp(&one.bstar, &two.bstar, sizeof(double)), 0) << name;
+    EXPECT_EQ(std::memcmp(one.total.force.data(), two.total.force.data(), 3 * sizeof(double)), 0) << name;
+    EXPECT_EQ(std::memcmp(one.total.moment.data(), two.total.moment.data(), 3 * sizeof(double)), 0) << name;
+    ASSERT_EQ(one.nodeArea.size(), two.nodeArea.size());
+    EXPECT_EQ(std::memcmp(one.nodeArea.data(), two.nodeArea.data(), one.nodeArea.size() * sizeof(double)), 0) << name;
+    EXPECT_EQ(std::memcmp(one.nodeContour.data(), two.nodeContour.data(), one.nodeContour.size() * sizeof(double)), 0)
+        << name;
+    EXPECT_GT(one.area, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace scm
