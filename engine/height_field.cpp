@@ -63,6 +63,14 @@ std::int32_t HeightField::toUnits(double metres) {
 std::uint64_t HeightField::touchedNodes() const { return impl_->grid->activeVoxelCount(); }
 std::uint64_t HeightField::memoryBytes() const { return impl_->grid->memUsage(); }
 
+void HeightField::visit(const std::function<void(std::int64_t, std::int64_t, std::int32_t)>& f) const {
+  for (auto it = impl_->grid->cbeginValueOn(); it; ++it) {
+    if (!it.isVoxelValue()) continue;  // setOffset only ever writes single voxels
+    const openvdb::Coord c = it.getCoord();
+    f(std::int64_t(c.y()), (std::int64_t(c.x()) << 3) | std::int64_t(c.z() & 7), *it);
+  }
+}
+
 std::int64_t HeightField::sumUnits() const {
   std::int64_t s = 0;
   for (auto it = impl_->grid->cbeginValueOn(); it; ++it) s += std::int64_t(*it) * std::int64_t(it.getVoxelCount());

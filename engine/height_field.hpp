@@ -3,6 +3,7 @@
 // fixed-point integers in an OpenVDB tree, so memory follows the touched area and every
 // transfer of soil is exact. Untouched nodes read as offset 0 (h = h0).
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 namespace scm {
@@ -30,9 +31,16 @@ class HeightField {
   std::uint64_t memoryBytes() const;   // the tree's own memory
   std::int64_t sumUnits() const;       // sum of all offsets (volume bookkeeping)
 
+  // Calls f(i, j, units) for every stored node, in the tree's (deterministic) order.
+  template <class F>
+  void forEachTouched(F&& f) const {
+    visit([&](std::int64_t i, std::int64_t j, std::int32_t u) { f(i, j, u); });
+  }
+
   struct Impl;
 
  private:
+  void visit(const std::function<void(std::int64_t, std::int64_t, std::int32_t)>& f) const;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -96,3 +96,18 @@ TEST(Terrain, TenKilometresAtOneCentimetreCostsWhatTheProbeTouches) {
   const double ideal = std::numbers::pi * r * r * (model.soil.kc / r + model.soil.kphi) * std::pow(0.02, model.soil.n);
   EXPECT_NEAR(world.contacts[0].contact.total.force.z() / ideal, 1.0, 0.01);
 }
+
+TEST(HeightField, ForEachTouchedVisitsEveryStoredNodeWithItsIndex) {
+  scm::HeightField f;
+  f.setOffset(-3, -70, 11);
+  f.setOffset(5, 129, -22);
+  f.setOffset(5, 130, 33);
+  std::int64_t sum = 0, count = 0;
+  f.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    EXPECT_EQ(f.offset(i, j), u);
+    sum += u;
+    ++count;
+  });
+  EXPECT_EQ(count, 3);
+  EXPECT_EQ(sum, 11 - 22 + 33);
+}
