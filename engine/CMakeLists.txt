@@ -12,6 +12,7 @@ add_library(scm_engine STATIC
   press.cpp
   stage_contact.cpp
   stage_displacement.cpp
+  stage_erosion.cpp
   stage_footprint.cpp
   step.cpp
   soil.cpp

@@ -45,12 +45,12 @@ void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) 
   impl_->grid->tree().setValueOn(voxel(i, j), units);
 }
 
-void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, double* offsets) const {
+void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const {
   auto acc = impl_->grid->getConstAccessor();
   // j is the contiguous direction inside a leaf: walk it innermost.
   for (int li = 0; li < nx; ++li)
     for (int lj = 0; lj < ny; ++lj)
-      offsets[std::size_t(lj) * std::size_t(nx) + std::size_t(li)] = toMetres(acc.getValue(voxel(i0 + li, j0 + lj)));
+      units[std::size_t(lj) * std::size_t(nx) + std::size_t(li)] = acc.getValue(voxel(i0 + li, j0 + lj));
 }
 
 std::int32_t HeightField::toUnits(double metres) {

@@ -21,8 +21,8 @@ class HeightField {
   std::int32_t offset(std::int64_t i, std::int64_t j) const;
   void setOffset(std::int64_t i, std::int64_t j, std::int32_t units);
 
-  // Reads a row-major window of offsets [m] starting at (i0, j0).
-  void readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, double* offsets) const;
+  // Reads a row-major window of offsets [units] starting at (i0, j0).
+  void readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const;
 
   static std::int32_t toUnits(double metres);  // rounds; throws past the +-21 m range
   static double toMetres(std::int32_t units) { return units * kUnit; }

@@ -10,12 +10,23 @@
 
 namespace scm {
 
+// Where displaced soil goes (spec §6). Each part is a switch: off costs nothing.
+struct DeformationOptions {
+  bool deposition = true;        // eqs (8)-(11): displaced soil onto the border nodes
+  int exponent = 3;              // m of cos^m alpha (1, 3 or 5)
+  bool erosion = true;           // eqs (12)-(13): slopes relax to the angle of repose
+  int erosionMaxIterations = 50; // passes per step; what is left carries over
+  double erosionTolerance = 0.01;  // converged when no excess exceeds this fraction of dz_limit
+  double erosionMargin = 0.05;     // region around each body's window that erodes [m]
+};
+
 struct ModelOptions {
   kernels::FootprintMethod footprint = kernels::FootprintMethod::Subcell;
   kernels::SubcellOptions subcell;
   kernels::Centrality centrality = kernels::Centrality::Paper;
   kernels::ContactSwitches contact;  // pressure direction, bulldozing, friction
   bool deformation = true;           // lower the soil to the body (spec §6)
+  DeformationOptions soil;           // deposition and erosion (only with deformation)
 };
 
 struct Model {

@@ -2,25 +2,55 @@
 
 namespace scm {
 
-// Spec §6, displacement only: every node whose centre is under the body and below the
-// soil is lowered to the body. A node's height stands for its whole dual cell, so the
-// removed volume is dz d^2 (one quadrature, §6). Where the soil goes is deposition.
+// Spec §6: every node whose centre is under the body and below the soil is lowered to the
+// body; with deposition on, the removed soil goes to the border nodes, eqs (8)-(11). A
+// node's height stands for its whole dual cell, so volumes are units x d^2 (one
+// quadrature) and removal equals deposition exactly.
 void displaceSoil(const Model& m, World& w, std::size_t b) {
   BodyScratch& s = w.scratch[b];
   BodyContact& out = w.contacts[b];
   if (!m.options.deformation) return;
   const kernels::Window& win = s.field.win;
+  const std::size_t n = win.size();
+  if (n == 0) return;
   const double cell = win.d * win.d;
-  for (std::size_t n = 0; n < win.size(); ++n) {
-    if (!s.field.inside[n]) continue;
-    const double zb = s.field.zb[n];
-    const std::int32_t units = HeightField::toUnits(zb - s.field.h0[n]);
-    const double hNew = s.field.h0[n] + HeightField::toMetres(units);
-    out.displacedVolume += (s.field.h[n] - hNew) * cell;
-    s.field.h[n] = hNew;
-    w.soil.setOffset(win.i0 + win.li(n), win.j0 + win.lj(n), units);
+  s.removed.assign(n, 0);
+  s.lowered.assign(n, 0);
+  std::int64_t removedTotal = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!s.field.inside[k]) continue;
+    const std::int64_t target = HeightField::toUnits(s.field.zb[k] - s.field.h0[k]);
+    if (target >= s.units[k]) continue;
+    s.lowered[k] = 1;
+    s.removed[k] = s.units[k] - target;
+    removedTotal += s.removed[k];
   }
+  if (removedTotal == 0) return;
+
+  const DeformationOptions& opt = m.options.soil;
+  if (opt.deposition) {
+    s.deposit.assign(n, 0);
+    const std::int64_t given =
+        kernels::depositDisplaced(win, s.lowered, s.removed, s.field.ncell, opt.exponent, s.deposition, s.deposit);
+    // No border node inside the terrain (a body over its edge): keep the soil where it is.
+    if (given != removedTotal) return;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (s.deposit[k] == 0) continue;
+      s.units[k] += s.deposit[k];
+      w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
+      s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
+    }
+    out.depositedVolume = double(given) * HeightField::kUnit * cell;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!s.lowered[k]) continue;
+    s.units[k] -= s.removed[k];
+    w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
+    s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
+  }
+  out.displacedVolume = double(removedTotal) * HeightField::kUnit * cell;
   w.displacedTotal += out.displacedVolume;
+  w.depositedTotal += out.depositedVolume;
 }
 
 }  // namespace scm

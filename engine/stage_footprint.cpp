@@ -11,7 +11,7 @@ void detectFootprint(const Model& m, World& w, std::size_t b) {
   const kernels::Window win = windowFor(m.grid, lo.x(), lo.y(), hi.x(), hi.y(), 1);
   s.field.resize(win);
   if (win.size() == 0) return;
-  gatherHeights(m.grid, m.base, w.soil, win, s.field.h, s.field.h0);
+  gatherHeights(m.grid, m.base, w.soil, win, s.units, s.field.h, s.field.h0);
 
   const kernels::RayFrame frame = body.rayFrame();
   switch (m.options.footprint) {

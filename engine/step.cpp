@@ -8,6 +8,7 @@ void step(const Model& m, World& w, double dt) {
     contactForces(m, w, b);
     displaceSoil(m, w, b);
   }
+  erodeSoil(m, w);
   w.time += dt;
 }
 

@@ -36,13 +36,14 @@ kernels::Window windowFor(const GridSpec& g, double xlo, double ylo, double xhi,
 }
 
 void gatherHeights(const GridSpec& g, const BaseSurface& base, const HeightField& field, const kernels::Window& w,
-                   std::vector<double>& h, std::vector<double>& h0) {
-  field.readWindow(w.i0, w.j0, w.nx, w.ny, h.data());
+                   std::vector<std::int64_t>& units, std::vector<double>& h, std::vector<double>& h0) {
+  units.resize(w.size());
+  field.readWindow(w.i0, w.j0, w.nx, w.ny, units.data());
   for (int lj = 0; lj < w.ny; ++lj)
     for (int li = 0; li < w.nx; ++li) {
       const std::size_t n = w.index(li, lj);
       h0[n] = base.height(w.x(li), w.y(lj));
-      h[n] += h0[n];
+      h[n] = h0[n] + HeightField::toMetres(std::int32_t(units[n]));
     }
 }
 

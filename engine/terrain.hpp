@@ -26,8 +26,8 @@ void validateGrid(const GridSpec& g, const std::string& where);
 // the terrain; nx = 0 when it misses the terrain.
 kernels::Window windowFor(const GridSpec& g, double xlo, double ylo, double xhi, double yhi, int margin);
 
-// h0 and h = h0 + offset over a window [m].
+// Offsets [units], h0 and h = h0 + offset [m] over a window.
 void gatherHeights(const GridSpec& g, const BaseSurface& base, const HeightField& field, const kernels::Window& w,
-                   std::vector<double>& h, std::vector<double>& h0);
+                   std::vector<std::int64_t>& units, std::vector<double>& h, std::vector<double>& h0);
 
 }  // namespace scm

@@ -7,6 +7,8 @@
 #include "engine/body.hpp"
 #include "engine/height_field.hpp"
 #include "kernels/contact_forces.hpp"
+#include "kernels/deposition.hpp"
+#include "kernels/erosion.hpp"
 #include "kernels/footprint.hpp"
 #include "kernels/patches.hpp"
 
@@ -22,6 +24,7 @@ struct BodyContact {
   double bstar = 0.0;                // b* of the largest patch [m]
   double maxSinkage = 0.0;           // largest h0 - zb over the footprint [m]
   double displacedVolume = 0.0;      // soil lowered under the body this step [m^3]
+  double depositedVolume = 0.0;      // soil put on its border nodes this step [m^3]
   std::size_t nonFinite = 0;         // node forces that were NaN/inf and were zeroed
   std::size_t firstNonFinite = 0;    // global index hint of the first such node
 };
@@ -33,6 +36,25 @@ struct BodyScratch {
   std::vector<double> gamma, pressure;
   std::vector<Eigen::Vector3d> force;
   std::vector<Eigen::Vector3d> vertices, vertexNormals;  // columns method
+  std::vector<std::int64_t> units;      // offsets h - h0 over the window [units]
+  std::vector<std::int64_t> removed;    // units lowered per node this step
+  std::vector<std::int64_t> deposit;    // units deposited per node this step
+  std::vector<std::uint8_t> lowered;    // node lowered to the body this step
+  kernels::DepositionScratch deposition;
+};
+
+// The erosion pass's buffers and what its last step did.
+struct ErosionState {
+  std::vector<kernels::Window> regions;  // merged active regions this step
+  std::vector<std::int64_t> units, before;
+  std::vector<double> h0;
+  std::vector<std::uint8_t> frozen;
+  kernels::ErosionScratch scratch;
+  int iterations = 0;          // largest pass count over the regions this step
+  bool converged = true;       // every region converged this step
+  double maxExcess = 0.0;      // largest remaining excess [m]
+  double movedVolume = 0.0;    // volume transferred this step [m^3]
+  std::int64_t netUnits = 0;   // change of the regions' total this step (0: exact)
 };
 
 struct World {
@@ -41,7 +63,11 @@ struct World {
   std::vector<BodyScratch> scratch;   // one per body
   std::vector<BodyContact> contacts;  // one per body, from the last step
   double time = 0.0;                  // [s]
+  ErosionState erosion;
   double displacedTotal = 0.0;        // [m^3] over all steps
+  double depositedTotal = 0.0;        // [m^3] over all steps
+  double erodedMovedTotal = 0.0;      // [m^3] moved by erosion over all steps
+  std::int64_t erodedNetUnits = 0;    // net change of soil by erosion over all steps (exactly 0)
 
   void addBody(Body b);
 };

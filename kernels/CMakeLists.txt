@@ -2,6 +2,8 @@
 add_library(scm_kernels STATIC
   centrality.cpp
   contact_forces.cpp
+  deposition.cpp
+  erosion.cpp
   footprint_columns.cpp
   footprint_wholecell.cpp
   footprint_rays.cpp

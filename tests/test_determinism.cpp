@@ -12,7 +12,7 @@ namespace {
 
 struct Trace {
   std::vector<double> values;  // every force and moment component of every step
-  std::int64_t soilUnits = 0;
+  std::vector<std::int64_t> soil;  // (i, j, units) of every touched node
 };
 
 Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
@@ -49,7 +49,9 @@ Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
         out.values.push_back(s.wrench.force[k]);
         out.values.push_back(s.wrench.moment[k]);
       }
-  out.soilUnits = w.soil.sumUnits();
+  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    out.soil.insert(out.soil.end(), {i, j, u});
+  });
   return out;
 }
 
@@ -66,7 +68,7 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalForcesAndTerrain) {
       anyForce = anyForce || a.values[k] != 0.0;
     }
     EXPECT_TRUE(anyForce);
-    EXPECT_EQ(a.soilUnits, b.soilUnits);
-    EXPECT_NE(a.soilUnits, 0);
+    EXPECT_EQ(a.soil, b.soil);
+    EXPECT_GT(a.soil.size(), 300u);
   }
 }

@@ -42,9 +42,9 @@ TEST(HeightField, UntouchedNodesReadZeroAndOffsetsRoundTrip) {
   EXPECT_EQ(f.offset(1000000, 64), 0);  // the next node of the j-packed leaf layout
   EXPECT_EQ(f.touchedNodes(), 2u);
   EXPECT_EQ(f.sumUnits(), -12345 + 42);
-  std::vector<double> w(3 * 4);
+  std::vector<std::int64_t> w(3 * 4);
   f.readWindow(-8, -10, 3, 4, w.data());
-  EXPECT_DOUBLE_EQ(w[1 * 3 + 1], scm::HeightField::toMetres(-12345));
+  EXPECT_EQ(w[1 * 3 + 1], -12345);
   EXPECT_EQ(w[0], 0.0);
   EXPECT_THROW(scm::HeightField::toUnits(30.0), std::range_error);  // past +-21 m
   EXPECT_EQ(scm::HeightField::toUnits(-0.02), -2000000);
@@ -68,6 +68,9 @@ TEST(Terrain, TenKilometresAtOneCentimetreCostsWhatTheProbeTouches) {
   model.grid.spacing = 0.01;
   model.grid.nx = model.grid.ny = 1000001;  // 10 km x 10 km: 1e12 nodes, 4 TB as a dense float grid
   model.grid.x0 = model.grid.y0 = -5000.0;
+  // Displacement only, so the touched nodes are exactly the probe's footprint.
+  model.options.soil.deposition = false;
+  model.options.soil.erosion = false;
   scm::World world;
   world.addBody(scm::Body("probe", scm::makeProbe(0.15, 0.05, 256, 0.005), 0.46, 0.005));
   scm::Pose pose;
