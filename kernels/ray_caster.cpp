@@ -13,6 +13,10 @@ RayCaster::RayCaster(const std::vector<float>& vertices, const std::vector<std::
   device_ = rtcNewDevice("threads=0");
   if (!device_) throw std::runtime_error("embree: cannot create device");
   mesh_ = rtcNewScene(device_);
+  // Watertight intersection: a ray through a shared edge or vertex (a grid node right under
+  // a mesh vertex, common with generated meshes) must hit one of the triangles, not slip
+  // through the crack between them.
+  rtcSetSceneFlags(mesh_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(mesh_, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   const std::size_t nv = vertices.size() / 3, nt = triangles.size() / 3;
@@ -40,6 +44,7 @@ RayCaster::RayCaster(const std::vector<float>& vertices, const std::vector<std::
   }
 
   top_ = rtcNewScene(device_);
+  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
   rtcSetGeometryInstancedScene(inst, mesh_);
   rtcSetGeometryTimeStepCount(inst, 1);

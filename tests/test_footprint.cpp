@@ -238,4 +238,18 @@ TEST(Footprint, SameBitsOnOneAndTwoThreads) {
 }
 
 }  // namespace
+// A probe centred exactly on a node, at a spacing where its rim and bottom-face vertices
+// fall on grid nodes and sub-cell samples: every such ray passes through a mesh edge or
+// vertex. Without watertight intersection those rays slip between triangles, the
+// footprint gets holes and the contour grows (b* was 6 % low here).
+TEST(Footprint, SubcellExactlyCentredOnANode) {
+  for (double d : {0.005, 0.0025}) {
+    const Measured r = pressProbe(kernels::FootprintMethod::Subcell, d, 0.0, 0.0);
+    EXPECT_EQ(r.patches, 1u) << d;
+    EXPECT_LT(std::abs(areaError(r)), 0.01) << d;
+    EXPECT_LT(std::abs(bstarError(r)), 0.02) << d;
+    std::printf("centred on a node, d %.4f: area %+.4f %%, b* %+.4f %%\n", d, 100 * areaError(r), 100 * bstarError(r));
+  }
+}
+
 }  // namespace scm
