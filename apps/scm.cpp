@@ -17,6 +17,8 @@
 #include "engine/press.hpp"
 #include "io/outputs.hpp"
 #include "io/scene.hpp"
+#include "io/terrain_image.hpp"
+#include "io/terrain_vdb.hpp"
 
 namespace fs = std::filesystem;
 
@@ -66,20 +68,50 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
                   100 * e.get<double>());
   } else {
     scm::World world;
+    std::vector<scm::Trajectory> paths;
     for (const auto& b : scene.bodies) {
       world.addBody(scm::Body(b.name, b.mesh, b.mu, b.vEps));
       world.bodies.back().setPose(b.pose);
       world.bodies.back().setTwist(b.twist);
+      paths.push_back(b.path);
     }
     scm::app::Progress bar("press");
-    const scm::PressResult r = scm::runPress(scene.model, world, scene.dt, scene.steps, std::ref(bar));
+    nlohmann::json snapshots = nlohmann::json::array();
+    auto snapshot = [&](const std::string& tag, double t) {
+      nlohmann::json s = {{"time", t}};
+      if (scene.vdb) {
+        scm::io::TerrainVdbOptions o;
+        o.levelSet = scene.levelSet;
+        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.soil, o);
+        s["vdb"] = "terrain_" + tag + ".vdb";
+      }
+      if (scene.png) {
+        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.soil);
+        s["png"] = "terrain_" + tag + ".png";
+      }
+      snapshots.push_back(s);
+    };
+    std::size_t nextSnapshot = 0;
+    const scm::PressResult r = scm::runPress(scene.model, world, paths, scene.dt, scene.steps, [&](std::size_t k, double t) {
+      bar(k + 1, std::size_t(scene.steps));
+      while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
+        char tag[32];
+        std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
+        snapshot(tag, t);
+      }
+    });
     bar.finish();
+    snapshot("final", world.time);
     summary = scm::io::writePressOutputs(out, scene, r, world);
+    summary["snapshots"] = snapshots;
     for (const auto& b : summary["bodies"])
       std::printf("%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
                   b["name"].get<std::string>().c_str(), b["max_sinkage"].get<double>(),
                   b["final_force"][0].get<double>(), b["final_force"][1].get<double>(),
                   b["final_force"][2].get<double>(), b["displaced_volume"].get<double>());
+    std::printf("volume: displaced %.6g m^3, deposited %.6g m^3, relative error %.3g\n",
+                summary["volume"]["displaced"].get<double>(), summary["volume"]["deposited"].get<double>(),
+                summary["volume"]["relative_error"].get<double>());
     std::printf("terrain: %llu touched nodes, %.2f bytes per touched node\n",
                 (unsigned long long)summary["terrain"]["touched_nodes"].get<std::uint64_t>(),
                 summary["terrain"]["bytes_per_touched_node"].get<double>());

@@ -9,6 +9,7 @@ add_library(scm_engine STATIC
   mesh.cpp
   mesh_generators.cpp
   model.cpp
+  motion.cpp
   press.cpp
   stage_contact.cpp
   stage_displacement.cpp

@@ -1,21 +1,23 @@
 #include "engine/press.hpp"
 
+#include <stdexcept>
+
 #include "engine/step.hpp"
 
 namespace scm {
 
-PressResult runPress(const Model& m, World& w, double dt, int steps,
-                     const std::function<void(std::size_t, std::size_t)>& progress) {
+PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
+                     const std::function<void(std::size_t, double)>& onStep) {
+  if (paths.size() != w.bodies.size()) throw std::invalid_argument("runPress: one trajectory per body");
   PressResult r;
   r.series.resize(w.bodies.size());
   for (auto& s : r.series) s.reserve(std::size_t(steps));
+  r.erosionPasses.reserve(std::size_t(steps));
   for (int k = 0; k < steps; ++k) {
-    for (Body& b : w.bodies) {
-      Pose p = b.pose();
-      p.position += b.twist().linear * dt;
-      const Eigen::Vector3d turn = b.twist().angular * dt;
-      if (turn.norm() > 0) p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(), turn.normalized())) * p.orientation;
-      b.setPose(p);
+    const double t = w.time + dt;
+    for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+      w.bodies[b].setPose(paths[b].pose(t));
+      w.bodies[b].setTwist(paths[b].twist(t));
     }
     step(m, w, dt);
     for (std::size_t b = 0; b < w.bodies.size(); ++b) {
@@ -27,13 +29,16 @@ PressResult runPress(const Model& m, World& w, double dt, int steps,
       s.area = c.area;
       s.bstar = c.bstar;
       s.displaced = c.displacedVolume;
+      s.deposited = c.depositedVolume;
       s.nodes = c.footprintNodes;
       s.patches = c.patches;
       s.clamped = c.contact.clampedPatches;
       s.nonFinite = c.nonFinite;
       r.series[b].push_back(s);
     }
-    if (progress) progress(std::size_t(k + 1), std::size_t(steps));
+    r.erosionPasses.push_back(w.erosion.iterations);
+    r.erosionUnconvergedSteps += w.erosion.converged ? 0 : 1;
+    if (onStep) onStep(std::size_t(k), w.time);
   }
   return r;
 }

@@ -1,11 +1,12 @@
 #pragma once
-// A prescribed-motion run: every body moves with its constant twist (position += v dt,
-// orientation rotated by omega dt) and the step runs after each move. The generic scene
-// for pressing, dragging or rolling a body without dynamics.
+// A prescribed-motion run: each body follows its trajectory (pose and twist at the end of
+// every step), then the step runs. The generic scene for pressing, dragging or rolling a
+// body without dynamics.
 #include <functional>
 #include <vector>
 
 #include "engine/model.hpp"
+#include "engine/motion.hpp"
 #include "engine/world.hpp"
 
 namespace scm {
@@ -17,14 +18,18 @@ struct PressSample {
   double area = 0.0;        // footprint area [m^2]
   double bstar = 0.0;       // of the largest patch [m]
   double displaced = 0.0;   // this step [m^3]
+  double deposited = 0.0;   // this step [m^3]
   std::size_t nodes = 0, patches = 0, clamped = 0, nonFinite = 0;
 };
 
 struct PressResult {
   std::vector<std::vector<PressSample>> series;  // per body, per step
+  std::vector<int> erosionPasses;                // per step
+  int erosionUnconvergedSteps = 0;
 };
 
-PressResult runPress(const Model& m, World& w, double dt, int steps,
-                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+// onStep(step index, time) runs after each step (snapshots, progress).
+PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
+                     const std::function<void(std::size_t, double)>& onStep = {});
 
 }  // namespace scm

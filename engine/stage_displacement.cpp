@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include "engine/step.hpp"
 
 namespace scm {
@@ -30,8 +32,14 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
   const DeformationOptions& opt = m.options.soil;
   if (opt.deposition) {
     s.deposit.assign(n, 0);
-    const std::int64_t given =
-        kernels::depositDisplaced(win, s.lowered, s.removed, s.field.ncell, opt.exponent, s.deposition, s.deposit);
+    // Soil is not deposited where the body is about to press it again: a border node takes
+    // deposit only where the body is at least d tan(repose) above it (behind a rolling
+    // wheel's lowest point the gap is ~0; ahead of its front and beside it, it is open).
+    const double gap = win.d * std::tan(m.soil.repose);
+    s.room.resize(n);
+    for (std::size_t k = 0; k < n; ++k) s.room[k] = !(s.field.zb[k] - s.field.h[k] < gap);
+    const std::int64_t given = kernels::depositDisplaced(win, s.lowered, s.room, s.removed, s.field.ncell,
+                                                         opt.exponent, s.deposition, s.deposit);
     // No border node inside the terrain (a body over its edge): keep the soil where it is.
     if (given != removedTotal) return;
     for (std::size_t k = 0; k < n; ++k) {

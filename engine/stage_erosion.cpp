@@ -49,7 +49,7 @@ void activeRegions(const Model& m, const World& w, std::vector<kernels::Window>&
 }  // namespace
 
 // Spec §6, (12)-(13): the union of the active regions relaxes towards the angle of repose;
-// nodes under a body (lowered this step) are held by it and take no part.
+// nodes under a body are held by it and take no part.
 void erodeSoil(const Model& m, World& w) {
   ErosionState& e = w.erosion;
   e.iterations = 0;
@@ -72,10 +72,13 @@ void erodeSoil(const Model& m, World& w) {
     w.soil.readWindow(r.i0, r.j0, r.nx, r.ny, e.units.data());
     for (int lj = 0; lj < r.ny; ++lj)
       for (int li = 0; li < r.nx; ++li) e.h0[r.index(li, lj)] = m.base.height(r.x(li), r.y(lj));
+    // A node is held when a body presses it or sits less than dz_limit above it: soil
+    // cannot flow into room the body occupies (behind a rolling wheel's lowest point the
+    // gap is ~0, and refill there would be pressed again at once as a sliver of contact).
     for (const BodyScratch& s : w.scratch) {
       const kernels::Window& b = s.field.win;
       for (std::size_t k = 0; k < b.size() && k < s.field.inside.size(); ++k) {
-        if (!s.field.inside[k]) continue;
+        if (!s.field.inside[k] && !(s.field.zb[k] - s.field.h[k] < opt.dzLimit)) continue;
         const std::int64_t i = b.i0 + b.li(k) - r.i0, j = b.j0 + b.lj(k) - r.j0;
         if (i >= 0 && j >= 0 && i < r.nx && j < r.ny) e.frozen[r.index(int(i), int(j))] = 1;
       }

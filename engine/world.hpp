@@ -40,6 +40,7 @@ struct BodyScratch {
   std::vector<std::int64_t> removed;    // units lowered per node this step
   std::vector<std::int64_t> deposit;    // units deposited per node this step
   std::vector<std::uint8_t> lowered;    // node lowered to the body this step
+  std::vector<std::uint8_t> room;       // the body leaves room for deposit above the node
   kernels::DepositionScratch deposition;
 };
 

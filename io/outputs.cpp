@@ -1,5 +1,6 @@
 #include "io/outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,19 @@ std::string num(double v) {
   std::ostringstream s;
   s << std::setprecision(10) << v;
   return s.str();
+}
+
+// Soil volume bookkeeping (spec §6, one quadrature): the total soil volume is the sum of all
+// offsets times d^2; removal, deposition and erosion move integer units, so it is exact.
+nlohmann::json volumeSummary(const SceneSpec& scene, const World& world) {
+  const double cell = scene.model.grid.spacing * scene.model.grid.spacing;
+  const double change = double(world.soil.sumUnits()) * HeightField::kUnit * cell;
+  return {{"displaced", world.displacedTotal},
+          {"deposited", world.depositedTotal},
+          {"eroded_net", double(world.erodedNetUnits) * HeightField::kUnit * cell},
+          {"eroded_moved", world.erodedMovedTotal},
+          {"total_change", change},
+          {"relative_error", world.displacedTotal > 0 ? std::abs(change) / world.displacedTotal : 0.0}};
 }
 
 nlohmann::json bekker(double n, double kc, double kphi) { return {{"n", n}, {"kc", kc}, {"kphi", kphi}}; }
@@ -118,19 +132,20 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
 nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
                                  const World& world) {
   std::ostringstream csv;
-  csv << "body,time_s,fx_N,fy_N,fz_N,mx_Nm,my_Nm,mz_Nm,sinkage_m,area_m2,bstar_m,displaced_volume_m3,nodes,patches,"
-         "bmin_clamped\n";
+  csv << "body,time_s,fx_N,fy_N,fz_N,mx_Nm,my_Nm,mz_Nm,sinkage_m,area_m2,bstar_m,displaced_volume_m3,"
+         "deposited_volume_m3,nodes,patches,bmin_clamped,erosion_passes\n";
   nlohmann::json bodies = nlohmann::json::array();
   std::size_t nonFinite = 0;
   for (std::size_t b = 0; b < r.series.size(); ++b) {
     double displaced = 0.0, maxSink = 0.0;
-    for (const PressSample& s : r.series[b]) {
+    for (std::size_t k = 0; k < r.series[b].size(); ++k) {
+      const PressSample& s = r.series[b][k];
       const auto& F = s.wrench.force;
       const auto& M = s.wrench.moment;
       csv << world.bodies[b].name() << ',' << num(s.time) << ',' << num(F.x()) << ',' << num(F.y()) << ','
           << num(F.z()) << ',' << num(M.x()) << ',' << num(M.y()) << ',' << num(M.z()) << ',' << num(s.sinkage) << ','
-          << num(s.area) << ',' << num(s.bstar) << ',' << num(s.displaced) << ',' << s.nodes << ',' << s.patches
-          << ',' << s.clamped << '\n';
+          << num(s.area) << ',' << num(s.bstar) << ',' << num(s.displaced) << ',' << num(s.deposited) << ','
+          << s.nodes << ',' << s.patches << ',' << s.clamped << ',' << r.erosionPasses[k] << '\n';
       displaced += s.displaced;
       maxSink = std::max(maxSink, s.sinkage);
       nonFinite += s.nonFinite;
@@ -148,7 +163,12 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
           {"steps", scene.steps},
           {"dt", scene.dt},
           {"bodies", bodies},
-          {"volume", {{"displaced", world.displacedTotal}}},
+          {"volume", volumeSummary(scene, world)},
+          {"erosion",
+           {{"enabled", scene.model.options.deformation && scene.model.options.soil.erosion},
+            {"max_passes", r.erosionPasses.empty() ? 0 : *std::max_element(r.erosionPasses.begin(), r.erosionPasses.end())},
+            {"unconverged_steps", r.erosionUnconvergedSteps},
+            {"moved_volume", world.erodedMovedTotal}}},
           {"terrain",
            {{"spacing", scene.model.grid.spacing},
             {"nodes", {scene.model.grid.nx, scene.model.grid.ny}},

@@ -143,6 +143,50 @@ void readBevameter(const JsonNode& n, BevameterSpec& s) {
   }
 }
 
+Eigen::Quaterniond rpyDegrees(const Eigen::Vector3d& deg) {
+  const Eigen::Vector3d r = deg * kDeg;  // roll, pitch, yaw, applied z * y * x
+  return Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX());
+}
+
+// "motion": constant (the default, from velocity / angular_velocity), a driven wheel at a
+// slip, or keyframes.
+Trajectory readMotion(const JsonNode& n, BodySpec& body) {
+  const std::string type = n.choice("type", {"constant", "wheel", "keyframes"}, "");
+  if (type == "constant") return body.path;
+  if (type == "wheel") {
+    const double r = n.positive("radius"), v = n.number("speed"), s = n.number("slip");
+    if (!(s < 1.0) || s < -1.0) throwInput(n.file, n.field("slip"), formatValue(s), "slip must be in [-1, 1)");
+    body.twist.linear = Eigen::Vector3d(v, 0, 0);
+    body.twist.angular = Eigen::Vector3d(0, drivenWheelOmega(r, v, s), 0);
+    if (!n.has("height")) return Trajectory::constant(body.pose, body.twist.linear, body.twist.angular);
+    // Lowered from its start to a prescribed axle height while rolling.
+    const Trajectory t = Trajectory::lowered(body.pose, body.twist.linear, body.twist.angular, n.number("height"),
+                                             n.positive("descent_speed", 0.05));
+    body.twist = t.twist(0.0);
+    return t;
+  }
+  if (!n.has("keys") || !n.j.at("keys").is_array() || n.j.at("keys").empty())
+    throwInput(n.file, n.field("keys"), "", "keyframes need a non-empty list of keys");
+  const JsonNode list{n.j.at("keys"), n.file, n.field("keys")};
+  std::vector<Keyframe> keys;
+  for (std::size_t i = 0; i < n.j.at("keys").size(); ++i) {
+    const JsonNode k = list.element(i);
+    Keyframe f;
+    f.time = k.number("t");
+    if (!keys.empty() && !(f.time > keys.back().time))
+      throwInput(n.file, k.field("t"), formatValue(f.time), "keyframe times must increase");
+    f.position = vec3(k, "position", body.pose.position);
+    f.orientation = k.has("orientation_deg") ? rpyDegrees(vec3(k, "orientation_deg", Eigen::Vector3d::Zero()))
+                                             : body.pose.orientation;
+    keys.push_back(f);
+  }
+  Trajectory t = Trajectory::keyframes(keys);
+  body.pose = t.pose(0.0);
+  body.twist = t.twist(0.0);
+  return t;
+}
+
 }  // namespace
 
 ModelOptions readOptions(const JsonNode& o) {
@@ -158,6 +202,16 @@ ModelOptions readOptions(const JsonNode& o) {
   opt.contact.bulldozing = o.boolean("bulldozing", true);
   opt.contact.friction = o.boolean("friction", true);
   opt.deformation = o.boolean("deformation", true);
+  opt.soil.deposition = o.boolean("deposition", true);
+  opt.soil.exponent = o.integer("deposition_exponent", 3, 1, 5);
+  if (opt.soil.exponent % 2 == 0)
+    throwInput(o.file, o.field("deposition_exponent"), std::to_string(opt.soil.exponent), "must be 1, 3 or 5");
+  opt.soil.erosion = o.boolean("erosion", true);
+  opt.soil.erosionMaxIterations = o.integer("erosion_max_iterations", opt.soil.erosionMaxIterations, 0, 1000000);
+  opt.soil.erosionTolerance = o.positive("erosion_tolerance", opt.soil.erosionTolerance);
+  opt.soil.erosionMargin = o.number("erosion_margin", opt.soil.erosionMargin);
+  if (opt.soil.erosionMargin < 0)
+    throwInput(o.file, o.field("erosion_margin"), formatValue(opt.soil.erosionMargin), "must be >= 0 m");
   return opt;
 }
 
@@ -186,7 +240,20 @@ SceneSpec readScene(const std::string& path) {
   }
   readTerrain(root.child("terrain"), s.model);
   s.dt = root.positive("dt");
-  s.steps = root.integer("steps", 1, 100000000);
+  if (root.has("duration")) {
+    const double T = root.positive("duration");
+    if (T / s.dt > 1e8) throwInput(path, "duration", formatValue(T), "more than 1e8 steps");
+    s.steps = std::max(1, int(std::lround(T / s.dt)));
+  } else {
+    s.steps = root.integer("steps", 1, 100000000);
+  }
+  if (root.has("outputs")) {
+    const JsonNode o = root.child("outputs");
+    if (o.has("snapshots")) s.snapshotTimes = o.numbers("snapshots", 0, 1000);
+    s.vdb = o.boolean("vdb", true);
+    s.png = o.boolean("png", true);
+    s.levelSet = o.boolean("level_set", false);
+  }
   if (!root.has("bodies") || !j.at("bodies").is_array() || j.at("bodies").empty())
     throwInput(path, "bodies", "", "a press scene needs a non-empty list of bodies");
   const JsonNode list{j.at("bodies"), path, "bodies"};
@@ -197,12 +264,11 @@ SceneSpec readScene(const std::string& path) {
     body.name = b.string("name", "body" + std::to_string(i));
     body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing);
     body.pose.position = vec3(b, "position", Eigen::Vector3d::Zero());
-    const Eigen::Vector3d rpy = vec3(b, "orientation_deg", Eigen::Vector3d::Zero()) * kDeg;  // roll, pitch, yaw
-    body.pose.orientation = Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+    body.pose.orientation = rpyDegrees(vec3(b, "orientation_deg", Eigen::Vector3d::Zero()));
     body.twist.linear = vec3(b, "velocity", Eigen::Vector3d::Zero());
     body.twist.angular = vec3(b, "angular_velocity", Eigen::Vector3d::Zero());
+    body.path = Trajectory::constant(body.pose, body.twist.linear, body.twist.angular);
+    if (b.has("motion")) body.path = readMotion(b.child("motion"), body);
     body.mu = b.number("mu", std::tan(s.model.soil.phi));
     if (body.mu < 0) throwInput(path, b.field("mu"), formatValue(body.mu), "friction coefficient must be >= 0");
     body.vEps = b.positive("v_eps", 0.005);

@@ -7,6 +7,7 @@
 #include "engine/bevameter.hpp"
 #include "engine/body.hpp"
 #include "engine/model.hpp"
+#include "engine/motion.hpp"
 #include "io/soil_json.hpp"
 
 namespace scm::io {
@@ -16,8 +17,9 @@ enum class Scenario { Bevameter, Press };
 struct BodySpec {
   std::string name;
   TriangleMesh mesh;
-  Pose pose;
-  Twist twist;
+  Pose pose;      // at t = 0
+  Twist twist;    // at t = 0
+  Trajectory path = Trajectory::constant(Pose{}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   double mu = 0.0;     // [-], default tan(phi)
   double vEps = 0.005; // [m/s]
 };
@@ -32,6 +34,9 @@ struct SceneSpec {
   std::vector<BodySpec> bodies;
   double dt = 0.01;      // [s]
   int steps = 0;
+  // Outputs of a press scene.
+  std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
+  bool vdb = true, png = true, levelSet = false;
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.

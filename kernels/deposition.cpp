@@ -35,7 +35,8 @@ void spread(std::int64_t units, const std::vector<double>& weight, double total,
 }  // namespace
 
 std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& lowered,
-                              const std::vector<std::int64_t>& removed, const std::vector<Eigen::Vector3d>& normal,
+                              const std::vector<std::uint8_t>& room, const std::vector<std::int64_t>& removed,
+                              const std::vector<Eigen::Vector3d>& normal,
                               int exponent, DepositionScratch& s, std::vector<std::int64_t>& deposit) {
   s.border.clear();
   s.donors.clear();
@@ -43,12 +44,16 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
   for (int lj = 0; lj < w.ny; ++lj)
     for (int li = 0; li < w.nx; ++li) {
       const std::size_t n = w.index(li, lj);
-      if (isBorder(w, lowered, li, lj)) s.border.push_back(std::uint32_t(n));
+      if (room[n] && isBorder(w, lowered, li, lj)) s.border.push_back(std::uint32_t(n));
       if (lowered[n] && removed[n] > 0) {
         s.donors.push_back(std::uint32_t(n));
         total += removed[n];
       }
     }
+  if (s.border.empty())  // the body covers the whole border: deposit under it all the same
+    for (int lj = 0; lj < w.ny; ++lj)
+      for (int li = 0; li < w.nx; ++li)
+        if (isBorder(w, lowered, li, lj)) s.border.push_back(std::uint32_t(w.index(li, lj)));
   const std::size_t nb = s.border.size();
   if (nb == 0 || total == 0) return 0;
   for (auto& p : s.partial) std::fill(p.begin(), p.end(), 0);

@@ -23,11 +23,14 @@ struct DepositionScratch {
 };
 
 // lowered[n]: node n is in the footprint (its soil was lowered); removed[n] >= 0 units.
+// room[n]: the body leaves room for soil above node n; border nodes are taken among those
+// first, and among all non-footprint neighbours only if none has room.
 // normal[n]: body normal into the soil at n. exponent m of cos^m alpha (1, 3 or 5).
 // Adds the deposits (units) to deposit[] (window-indexed) and returns their sum, which
 // equals the sum of removed[] unless there is no border node (then 0, nothing deposited).
 std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& lowered,
-                              const std::vector<std::int64_t>& removed, const std::vector<Eigen::Vector3d>& normal,
+                              const std::vector<std::uint8_t>& room, const std::vector<std::int64_t>& removed,
+                              const std::vector<Eigen::Vector3d>& normal,
                               int exponent, DepositionScratch& scratch, std::vector<std::int64_t>& deposit);
 
 }  // namespace scm::kernels

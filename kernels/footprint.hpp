@@ -45,7 +45,7 @@ struct RayFrame {
 };
 
 struct SubcellOptions {
-  int samples = 4;      // sub-cells per dual-cell side (samples+1)^2 corner rays
+  int samples = 4;      // sub-cells per dual-cell side: (samples+1)^2 corner rays
   int bisections = 10;  // rays per boundary crossing on a sub-cell edge
 };
 

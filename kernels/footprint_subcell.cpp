@@ -1,6 +1,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -27,17 +28,32 @@ bool isBoundary(const FootprintField& f, int li, int lj) {
   return false;
 }
 
+// The soil surface between nodes: bilinear in the node heights, so the penetration
+// h - zb is continuous across dual-cell edges and two neighbouring cells find the same
+// boundary (a per-cell constant height would put a step at every cell edge, and a rolling
+// wheel's front and rear would each be counted twice).
+double soilHeight(const FootprintField& f, double x, double y) {
+  const Window& w = f.win;
+  const double u = std::clamp((x - w.x0) / w.d, 0.0, double(w.nx - 1));
+  const double v = std::clamp((y - w.y0) / w.d, 0.0, double(w.ny - 1));
+  const int i = std::min(int(u), w.nx - 2), j = std::min(int(v), w.ny - 2);
+  const double fu = u - i, fv = v - j;
+  const double h00 = f.h[w.index(i, j)], h10 = f.h[w.index(i + 1, j)];
+  const double h01 = f.h[w.index(i, j + 1)], h11 = f.h[w.index(i + 1, j + 1)];
+  return (1 - fv) * ((1 - fu) * h00 + fu * h10) + fv * ((1 - fu) * h01 + fu * h11);
+}
+
 struct CellRefiner {
   const RayCaster& rc;
   const RayFrame& frame;
+  const FootprintField& f;
   float oz, tfar;
   double zorigin;
-  double hNode;  // the soil height this dual cell stands for [m]
 
   bool insideAt(double x, double y) const {
     std::int32_t prim;
     const float t = rc.castUp1(float(x - frame.position.x()), float(y - frame.position.y()), oz, tfar, &prim);
-    return prim >= 0 && zorigin + double(t) < hNode;
+    return prim >= 0 && zorigin + double(t) < soilHeight(f, x, y);
   }
 
   // Boundary crossing on the segment a (inside) -> b (outside) by bisection.
@@ -80,7 +96,7 @@ void subcellAreas(const RayCaster& rc, const RayFrame& frame, const SubcellOptio
     for (std::size_t c = r.begin(); c != r.end(); ++c) {
       const std::size_t n = f.scratch[c];
       const double xc = w.x(w.li(n)), yc = w.y(w.lj(n));
-      const CellRefiner ref{rc, frame, oz, tfar, zorigin, f.h[n]};
+      const CellRefiner ref{rc, frame, f, oz, tfar, zorigin};
       const double step = w.d / s;
       const int total = side * side;
       double zsum = 0.0;
@@ -98,7 +114,7 @@ void subcellAreas(const RayCaster& rc, const RayFrame& frame, const SubcellOptio
         rc.castUp(count, ox, oy, oz, tfar, t, prim);
         for (int k = 0; k < count; ++k) {
           const double z = zorigin + double(t[k]);
-          const bool hit = prim[k] >= 0 && z < ref.hNode;
+          const bool hit = prim[k] >= 0 && z < soilHeight(f, pos[k0 + k].x, pos[k0 + k].y);
           in[k0 + k] = hit;
           if (hit) {
             zsum += z;

@@ -14,7 +14,7 @@ namespace {
 
 struct Footprint {
   Window w;
-  std::vector<std::uint8_t> lowered;
+  std::vector<std::uint8_t> lowered, room;
   std::vector<std::int64_t> removed, deposit;
   std::vector<Eigen::Vector3d> normal;
 };
@@ -25,6 +25,7 @@ Footprint disc(int n, double r, const Eigen::Vector3d& nu, std::int64_t units) {
   s.w.nx = s.w.ny = n;
   s.w.d = 0.01;
   s.lowered.assign(s.w.size(), 0);
+  s.room.assign(s.w.size(), 1);
   s.removed.assign(s.w.size(), 0);
   s.deposit.assign(s.w.size(), 0);
   s.normal.assign(s.w.size(), nu.normalized());
@@ -53,7 +54,7 @@ TEST(Deposition, DepositEqualsRemovalExactlyOnRandomFootprints) {
         s.normal[k] = Eigen::Vector3d(g(rng), g(rng), -std::abs(g(rng)) - 0.1).normalized();
       }
     const std::int64_t removed = std::accumulate(s.removed.begin(), s.removed.end(), std::int64_t(0));
-    const std::int64_t given = scm::kernels::depositDisplaced(s.w, s.lowered, s.removed, s.normal, 1 + 2 * (trial % 3),
+    const std::int64_t given = scm::kernels::depositDisplaced(s.w, s.lowered, s.room, s.removed, s.normal, 1 + 2 * (trial % 3),
                                                               scratch, s.deposit);
     EXPECT_EQ(given, removed);
     EXPECT_EQ(std::accumulate(s.deposit.begin(), s.deposit.end(), std::int64_t(0)), removed);
@@ -67,7 +68,7 @@ TEST(Deposition, DepositEqualsRemovalExactlyOnRandomFootprints) {
 TEST(Deposition, VerticalPressingCentredOnANodeGivesASymmetricRim) {
   Footprint s = disc(31, 7, Eigen::Vector3d(0, 0, -1), 1000003);
   DepositionScratch scratch;
-  scm::kernels::depositDisplaced(s.w, s.lowered, s.removed, s.normal, 3, scratch, s.deposit);
+  scm::kernels::depositDisplaced(s.w, s.lowered, s.room, s.removed, s.normal, 3, scratch, s.deposit);
   const int n = s.w.nx;
   std::int64_t rim = 0;
   for (int j = 0; j < n; ++j)
@@ -97,7 +98,7 @@ TEST(Deposition, RakedBladeWithSharpExponentPutsMostBulldozedSoilAhead) {
         s.removed[s.w.index(i, j)] = 1000000;
       }
     DepositionScratch scratch;
-    scm::kernels::depositDisplaced(s.w, s.lowered, s.removed, s.normal, m, scratch, s.deposit);
+    scm::kernels::depositDisplaced(s.w, s.lowered, s.room, s.removed, s.normal, m, scratch, s.deposit);
     std::int64_t ahead = 0, behind = 0;
     for (int j = 0; j < s.w.ny; ++j)
       for (int i = 0; i < s.w.nx; ++i) (i > c ? ahead : behind) += s.deposit[s.w.index(i, j)];
@@ -111,5 +112,5 @@ TEST(Deposition, RakedBladeWithSharpExponentPutsMostBulldozedSoilAhead) {
 TEST(Deposition, NoBorderNodesDepositsNothing) {
   Footprint s = disc(5, 10, Eigen::Vector3d(0, 0, -1), 10);  // the whole window is footprint
   DepositionScratch scratch;
-  EXPECT_EQ(scm::kernels::depositDisplaced(s.w, s.lowered, s.removed, s.normal, 3, scratch, s.deposit), 0);
+  EXPECT_EQ(scm::kernels::depositDisplaced(s.w, s.lowered, s.room, s.removed, s.normal, 3, scratch, s.deposit), 0);
 }

@@ -41,7 +41,9 @@ Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
   q.position = {0.2, 0.3, 0.15};
   w.bodies[1].setPose(q);
   w.bodies[1].setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0, 0)});
-  const scm::PressResult r = scm::runPress(m, w, 0.02, 25);
+  std::vector<scm::Trajectory> paths;
+  for (const auto& b : w.bodies) paths.push_back(scm::Trajectory::constant(b.pose(), b.twist().linear, b.twist().angular));
+  const scm::PressResult r = scm::runPress(m, w, paths, 0.02, 25);
   Trace out;
   for (const auto& series : r.series)
     for (const auto& s : series)
