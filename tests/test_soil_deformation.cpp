@@ -1,0 +1,128 @@
+// Plastic soil deformation end to end (spec §6): exact volume over long runs, the switches
+// really switch, bulldozed soil goes ahead of a raked blade.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/mesh_generators.hpp"
+#include "engine/press.hpp"
+
+namespace {
+
+scm::Model dlrA(double d, double lx, double ly) {
+  scm::Model m;
+  m.soil.n = 0.63;
+  m.soil.kc = 2370;
+  m.soil.kphi = 63000;
+  m.soil.c = 880;
+  m.soil.phi = m.soil.repose = 24.8 * std::numbers::pi / 180;
+  m.grid.spacing = d;
+  m.grid.nx = std::int64_t(lx / d) + 1;
+  m.grid.ny = std::int64_t(ly / d) + 1;
+  m.grid.x0 = -0.5 * lx;
+  m.grid.y0 = -0.5 * ly;
+  return m;
+}
+
+// A wheel (r 0.15 m, b 0.1 m) driven at slip 0.2, lowered to 20 mm below touching, rolling
+// along +x from x0.
+scm::Trajectory rollingWheel(double x0, double speed) {
+  scm::Pose p;
+  p.position = {x0, 0.0, 0.15};
+  return scm::Trajectory::lowered(p, {speed, 0, 0}, {0, scm::drivenWheelOmega(0.15, speed, 0.2), 0}, 0.13, 0.05);
+}
+
+scm::World wheelWorld() {
+  scm::World w;
+  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+  return w;
+}
+
+double cellVolume(const scm::Model& m) { return m.grid.spacing * m.grid.spacing * scm::HeightField::kUnit; }
+
+// Largest 4-neighbour height difference among touched nodes not under the body.
+double steepestSlope(const scm::Model& m, const scm::World& w) {
+  double worst = 0.0;
+  const auto& f = w.scratch[0].field;
+  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    const std::int64_t li = i - f.win.i0, lj = j - f.win.j0;
+    if (li >= -2 && lj >= -2 && li < f.win.nx + 2 && lj < f.win.ny + 2) return;  // near the body
+    for (auto [di, dj] : {std::pair{1, 0}, std::pair{0, 1}}) {
+      const double dz = scm::HeightField::toMetres(u) - scm::HeightField::toMetres(w.soil.offset(i + di, j + dj));
+      worst = std::max(worst, std::abs(dz));
+    }
+  });
+  (void)m;
+  return worst;
+}
+
+}  // namespace
+
+TEST(SoilDeformation, VolumeIsExactOverTenThousandSteps) {
+  // 10 000 steps: a wheel rolling 10 m on a 1 cm grid with deposition and erosion on.
+  scm::Model m = dlrA(0.01, 11.0, 0.6);
+  scm::World w = wheelWorld();
+  const scm::PressResult r = scm::runPress(m, w, {rollingWheel(-5.2, 0.1)}, 0.01, 10000);
+  ASSERT_EQ(r.series[0].size(), 10000u);
+  const double change = double(w.soil.sumUnits()) * cellVolume(m);
+  std::printf("10 000 steps: displaced %.6g m^3, deposited %.6g m^3, eroded (moved) %.6g m^3, total change %.3g m^3\n",
+              w.displacedTotal, w.depositedTotal, w.erodedMovedTotal, change);
+  EXPECT_GT(w.displacedTotal, 0.01);
+  EXPECT_GT(w.erodedMovedTotal, 0.0);
+  EXPECT_EQ(w.erodedNetUnits, 0);
+  EXPECT_DOUBLE_EQ(w.depositedTotal, w.displacedTotal);
+  EXPECT_LE(std::abs(change), 1e-6 * w.displacedTotal);
+}
+
+TEST(SoilDeformation, DeformationOffLeavesTheTerrainUntouched) {
+  scm::Model m = dlrA(0.005, 1.2, 0.5);
+  m.options.deformation = false;
+  scm::World w = wheelWorld();
+  const scm::PressResult r = scm::runPress(m, w, {rollingWheel(-0.4, 0.1)}, 0.01, 300);
+  EXPECT_GT(r.series[0].back().wrench.force.z(), 0.0);  // the wheel still carries load
+  EXPECT_EQ(w.soil.touchedNodes(), 0u);
+  EXPECT_EQ(w.displacedTotal, 0.0);
+}
+
+TEST(SoilDeformation, ErosionOffLeavesSteeperSlopes) {
+  double slope[2];
+  for (int on = 0; on < 2; ++on) {
+    scm::Model m = dlrA(0.005, 1.2, 0.5);
+    m.options.soil.erosion = on == 1;
+    m.options.soil.erosionMaxIterations = 400;
+    scm::World w = wheelWorld();
+    scm::runPress(m, w, {rollingWheel(-0.4, 0.1)}, 0.01, 500);
+    slope[on] = steepestSlope(m, w);
+    if (on == 1) {
+      const double limit = m.grid.spacing * std::tan(m.soil.repose);
+      std::printf("steepest 4-neighbour step away from the wheel: %.2f mm without erosion, %.2f mm with "
+                  "(limit %.2f mm)\n", 1e3 * slope[0], 1e3 * slope[1], 1e3 * limit);
+      EXPECT_GT(slope[0], 2 * limit);
+      EXPECT_LT(slope[1], slope[0]);
+    }
+  }
+}
+
+TEST(SoilDeformation, RakedBladePushesMostSoilAhead) {
+  // A blade 40 degrees from vertical pushed along +x, 30 mm deep, m = 5.
+  scm::Model m = dlrA(0.005, 1.2, 0.6);
+  m.options.soil.exponent = 5;
+  m.options.soil.erosion = false;
+  scm::World w;
+  w.addBody(scm::Body("blade", scm::makePlate(0.02, 0.3, 0.2, 0.005), 0.46, 0.005));
+  std::vector<scm::Keyframe> keys(3);
+  const Eigen::Quaterniond rake(Eigen::AngleAxisd(40 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()));
+  keys[0] = {0.0, {-0.3, 0, 0.0}, rake};
+  keys[1] = {1.0, {-0.25, 0, -0.03}, rake};
+  keys[2] = {6.0, {0.0, 0, -0.03}, rake};
+  scm::runPress(m, w, {scm::Trajectory::keyframes(keys)}, 0.01, 600);
+  const double front = w.bodies[0].worldUpper().x();
+  std::int64_t ahead = 0, behind = 0;
+  // Heaped soil in the blade's own lane (|y| < 0.12 m; the side berms are not bulldozed soil).
+  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    if (u > 0 && std::abs(m.grid.y(j)) < 0.12) (m.grid.x(i) > front - 0.05 ? ahead : behind) += u;
+  });
+  std::printf("blade: %.1f %% of the heaped soil in its lane ahead of it\n", 100.0 * double(ahead) / double(ahead + behind));
+  EXPECT_GT(ahead, 2 * behind);
+}
