@@ -18,6 +18,7 @@ struct DeformationOptions {
   int erosionMaxIterations = 50; // passes per step; what is left carries over
   double erosionTolerance = 0.01;  // converged when no excess exceeds this fraction of dz_limit
   double erosionMargin = 0.05;     // region around each body's window that erodes [m]
+  bool trackRuts = false;          // remember which body last lowered each node (multi-pass)
 };
 
 struct ModelOptions {

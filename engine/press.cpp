@@ -30,6 +30,10 @@ PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& pa
       s.bstar = c.bstar;
       s.displaced = c.displacedVolume;
       s.deposited = c.depositedVolume;
+      s.rolling = -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x());
+      const double cell = m.grid.spacing * m.grid.spacing * HeightField::kUnit;
+      s.refillOnto = double(w.ruts.refillStep[b]) * cell;
+      s.removedFromRuts = double(w.ruts.removedStep[b]) * cell;
       s.nodes = c.footprintNodes;
       s.patches = c.patches;
       s.clamped = c.contact.clampedPatches;

@@ -19,6 +19,9 @@ struct PressSample {
   double bstar = 0.0;       // of the largest patch [m]
   double displaced = 0.0;   // this step [m^3]
   double deposited = 0.0;   // this step [m^3]
+  double rolling = 0.0;     // compaction + bulldozing resistance along -x, eqs (5)-(6) [N]
+  double refillOnto = 0.0;        // soil added onto this body's rut this step [m^3] (trackRuts)
+  double removedFromRuts = 0.0;   // soil this body removed from other bodies' ruts this step [m^3]
   std::size_t nodes = 0, patches = 0, clamped = 0, nonFinite = 0;
 };
 

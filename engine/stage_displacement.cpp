@@ -44,6 +44,7 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
     if (given != removedTotal) return;
     for (std::size_t k = 0; k < n; ++k) {
       if (s.deposit[k] == 0) continue;
+      if (opt.trackRuts) w.ruts.added(win.i0 + win.li(k), win.j0 + win.lj(k), s.deposit[k]);
       s.units[k] += s.deposit[k];
       w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
       s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
@@ -52,6 +53,7 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (!s.lowered[k]) continue;
+    if (opt.trackRuts) w.ruts.lowered(b, win.i0 + win.li(k), win.j0 + win.lj(k), s.removed[k]);
     s.units[k] -= s.removed[k];
     w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
     s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));

@@ -88,6 +88,7 @@ void erodeSoil(const Model& m, World& w) {
     for (std::size_t k = 0; k < n; ++k) {
       if (e.units[k] == e.before[k]) continue;
       e.netUnits += e.units[k] - e.before[k];
+      if (m.options.soil.trackRuts) w.ruts.added(r.i0 + r.li(k), r.j0 + r.lj(k), e.units[k] - e.before[k]);
       w.soil.setOffset(r.i0 + r.li(k), r.j0 + r.lj(k), std::int32_t(e.units[k]));
     }
     e.iterations = std::max(e.iterations, rep.iterations);

@@ -2,6 +2,7 @@
 // The mutable half of a simulation (MuJoCo's mjData): the touched soil, the bodies' poses
 // and twists, per-body scratch reused every step, and what the last step measured.
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/body.hpp"
@@ -58,6 +59,24 @@ struct ErosionState {
   std::int64_t netUnits = 0;   // change of the regions' total this step (0: exact)
 };
 
+// Multi-pass bookkeeping: which body last lowered each node, the soil added (deposited or
+// eroded) onto each node since it was last lowered, and so how much of what each body
+// removes is such refill rather than soil no body had pressed before. Only kept when
+// ModelOptions::soil.trackRuts is on.
+struct RutLedger {
+  std::unordered_map<std::uint64_t, std::uint32_t> owner;   // node key -> body that last lowered it
+  std::unordered_map<std::uint64_t, std::int64_t> pending;  // node key -> units added since
+  std::vector<std::int64_t> refillOnto;       // per body: net units added onto nodes it lowered last
+  std::vector<std::int64_t> removedFromRuts;  // per body: units it removed that were refill
+  std::vector<std::int64_t> refillStep, removedStep;  // the same, this step only
+
+  static std::uint64_t key(std::int64_t i, std::int64_t j) {
+    return (std::uint64_t(std::uint32_t(i)) << 32) | std::uint64_t(std::uint32_t(j));
+  }
+  void added(std::int64_t i, std::int64_t j, std::int64_t units);  // deposition or erosion
+  void lowered(std::size_t body, std::int64_t i, std::int64_t j, std::int64_t units);
+};
+
 struct World {
   HeightField soil;
   std::vector<Body> bodies;
@@ -65,6 +84,7 @@ struct World {
   std::vector<BodyContact> contacts;  // one per body, from the last step
   double time = 0.0;                  // [s]
   ErosionState erosion;
+  RutLedger ruts;
   double displacedTotal = 0.0;        // [m^3] over all steps
   double depositedTotal = 0.0;        // [m^3] over all steps
   double erodedMovedTotal = 0.0;      // [m^3] moved by erosion over all steps

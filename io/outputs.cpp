@@ -158,6 +158,38 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
                       {"displaced_volume", displaced}});
   }
   writeFileAtomic(dir, "series.csv", csv.str());
+
+  // Multi-pass: per body in track (scene) order, means over the steady window. The refill
+  // ahead of body k is the soil added (deposited or eroded) onto the rut of body k - 1.
+  nlohmann::json wheels = nlohmann::json::array();
+  if (scene.model.options.soil.trackRuts) {
+    const double t0 = scene.steadyFrom >= 0 ? scene.steadyFrom : 0.5 * scene.dt * scene.steps;
+    const double cell = scene.model.grid.spacing * scene.model.grid.spacing * HeightField::kUnit;
+    for (std::size_t b = 0; b < r.series.size(); ++b) {
+      double disp = 0, refill = 0, roll = 0, sink = 0, fromRuts = 0;
+      std::size_t count = 0;
+      for (std::size_t k = 0; k < r.series[b].size(); ++k) {
+        if (r.series[b][k].time < t0) continue;
+        ++count;
+        disp += r.series[b][k].displaced;
+        refill += b > 0 ? r.series[b - 1][k].refillOnto : 0.0;
+        roll += r.series[b][k].rolling;
+        sink += r.series[b][k].sinkage;
+        fromRuts += r.series[b][k].removedFromRuts;
+      }
+      const double c = count > 0 ? double(count) : 1.0;
+      wheels.push_back({{"name", world.bodies[b].name()},
+                        {"displaced_volume", disp / c},
+                        {"refill_volume", refill / c},
+                        {"rolling_resistance", roll / c},
+                        {"sinkage", sink / c},
+                        {"displaced_refill", fromRuts / c},
+                        {"total_displaced_from_ruts", double(world.ruts.removedFromRuts[b]) * cell},
+                        {"total_refill_onto_rut", double(world.ruts.refillOnto[b]) * cell},
+                        {"steady_from", t0},
+                        {"steady_steps", count}});
+    }
+  }
   const double touched = double(world.soil.touchedNodes());
   return {{"scenario", "press"},
           {"steps", scene.steps},
@@ -176,6 +208,7 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
             {"memory_bytes", world.soil.memoryBytes()},
             {"bytes_per_touched_node", touched > 0 ? double(world.soil.memoryBytes()) / touched : 0.0}}},
           {"non_finite_node_forces", nonFinite},
+          {"wheels", wheels},
           {"files", {{"series", "series.csv"}}}};
 }
 

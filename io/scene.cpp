@@ -210,6 +210,7 @@ ModelOptions readOptions(const JsonNode& o) {
   opt.soil.erosionMaxIterations = o.integer("erosion_max_iterations", opt.soil.erosionMaxIterations, 0, 1000000);
   opt.soil.erosionTolerance = o.positive("erosion_tolerance", opt.soil.erosionTolerance);
   opt.soil.erosionMargin = o.number("erosion_margin", opt.soil.erosionMargin);
+  opt.soil.trackRuts = o.boolean("track_ruts", false);
   if (opt.soil.erosionMargin < 0)
     throwInput(o.file, o.field("erosion_margin"), formatValue(opt.soil.erosionMargin), "must be >= 0 m");
   return opt;
@@ -253,6 +254,7 @@ SceneSpec readScene(const std::string& path) {
     s.vdb = o.boolean("vdb", true);
     s.png = o.boolean("png", true);
     s.levelSet = o.boolean("level_set", false);
+    s.steadyFrom = o.number("steady_from", -1.0);
   }
   if (!root.has("bodies") || !j.at("bodies").is_array() || j.at("bodies").empty())
     throwInput(path, "bodies", "", "a press scene needs a non-empty list of bodies");

@@ -37,6 +37,7 @@ struct SceneSpec {
   // Outputs of a press scene.
   std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
   bool vdb = true, png = true, levelSet = false;
+  double steadyFrom = -1.0;  // [s] start of the steady window for means (default: half the run)
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.
