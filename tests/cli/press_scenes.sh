@@ -26,6 +26,19 @@ for b in s["bodies"]:
     assert b["final_force"][2] > 0, (name, b)
 t = s["terrain"]
 assert t["touched_nodes"] > 0
+v = s["volume"]
+assert v["relative_error"] <= 1e-6 and abs(v["displaced"] - v["deposited"]) <= 1e-12 + 1e-9 * v["displaced"], v
+if name == "multipass":
+    w = s["wheels"]
+    assert [x["name"] for x in w] == ["wheel1", "wheel2", "wheel3"], w
+    for x in w:
+        assert {"displaced_volume", "refill_volume", "rolling_resistance", "sinkage"} <= set(x), x
+    for x in w[1:]:
+        # A following wheel at the same axle height displaces only soil put back into the rut.
+        assert x["displaced_volume"] > 0 and x["refill_volume"] > 0, x
+        assert x["displaced_refill"] >= 0.99 * x["displaced_volume"], x
+        assert x["displaced_volume"] < w[0]["displaced_volume"], (x, w[0])
+    print("multipass wheels:", [(x["name"], x["displaced_volume"], x["refill_volume"], round(x["rolling_resistance"], 3)) for x in w])
 if name == "probe-10km-terrain":
     assert t["nodes"] == [1000001, 1000001]
     assert t["memory_bytes"] < 4 << 20, t
