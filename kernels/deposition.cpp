@@ -19,14 +19,16 @@ bool isBorder(const Window& w, const std::vector<std::uint8_t>& lowered, int li,
   return false;
 }
 
-// Splits `units` over the weights by cumulative rounding: the parts sum to `units` exactly.
-void spread(std::int64_t units, const std::vector<double>& weight, double total, std::vector<std::int64_t>& out) {
+// Splits `units` over weight[offset .. offset + n) by cumulative rounding: the parts sum
+// to `units` exactly.
+void spread(std::int64_t units, const std::vector<double>& weight, std::size_t offset, std::size_t n, double total,
+            std::vector<std::int64_t>& out) {
   if (units == 0 || !(total > 0)) return;
   double cumulative = 0.0;
   std::int64_t given = 0;
-  for (std::size_t k = 0; k < weight.size(); ++k) {
-    cumulative += weight[k];
-    const std::int64_t upTo = k + 1 == weight.size() ? units : std::llround(double(units) * (cumulative / total));
+  for (std::size_t k = 0; k < n; ++k) {
+    cumulative += weight[offset + k];
+    const std::int64_t upTo = k + 1 == n ? units : std::llround(double(units) * (cumulative / total));
     out[k] += upTo - given;
     given = upTo;
   }
@@ -62,7 +64,9 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
     std::vector<std::int64_t>& acc = s.partial.local();
     std::vector<double>& wt = s.weights.local();
     acc.resize(nb, 0);
-    wt.resize(nb);
+    wt.resize(2 * nb);  // sinkage weights, then bulldozing weights
+    double* ws = wt.data();
+    double* wb = wt.data() + nb;
     for (std::size_t q = r.begin(); q != r.end(); ++q) {
       const std::size_t i = s.donors[q];
       const int ii = w.li(i), ij = w.lj(i);
@@ -71,35 +75,31 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
       const double cos2beta = std::min(1.0, nu.z() * nu.z() / nu.squaredNorm());  // eq (8)
       const std::int64_t sink = std::llround(double(removed[i]) * cos2beta);
       const std::int64_t bull = removed[i] - sink;
-      // (10): sinkage part, w = 1 / |d|^2 (d in grid steps: the spacing cancels).
-      double sum = 0.0;
+      const bool directed = bull != 0 && horiz > 1e-9;
+      const double ux = directed ? nu.x() / horiz : 0.0, uy = directed ? nu.y() / horiz : 0.0;
+      // (10): w = 1 / |d|^2 (d in grid steps: the spacing cancels); (11): w cos^m alpha
+      // where the border node lies ahead of the face (cos alpha > 0).
+      double sum = 0.0, bsum = 0.0;
       for (std::size_t k = 0; k < nb; ++k) {
         const double dx = w.li(s.border[k]) - ii, dy = w.lj(s.border[k]) - ij;
-        wt[k] = 1.0 / (dx * dx + dy * dy);
-        sum += wt[k];
+        const double r2 = dx * dx + dy * dy;
+        ws[k] = 1.0 / r2;
+        sum += ws[k];
+        if (!directed) continue;
+        const double c = (dx * ux + dy * uy) / std::sqrt(r2);
+        double cm = 0.0;
+        if (c > 0) {
+          const double c2 = c * c;
+          cm = exponent == 1 ? c : exponent == 3 ? c * c2 : c * c2 * c2;
+        }
+        wb[k] = cm * ws[k];
+        bsum += wb[k];
       }
-      spread(sink, wt, sum, acc);
+      spread(sink, wt, 0, nb, sum, acc);
       if (bull == 0) continue;
-      // (11): bulldozing part, w = cos^m alpha / |d|^2 where the border node lies ahead of
-      // the face (cos alpha > 0); with none ahead, the sinkage weights (still in wt).
-      double bsum = 0.0;
-      if (horiz > 1e-9) {
-        for (std::size_t k = 0; k < nb; ++k) {
-          const double dx = w.li(s.border[k]) - ii, dy = w.lj(s.border[k]) - ij;
-          const double cosAlpha = (dx * nu.x() + dy * nu.y()) / (std::sqrt(dx * dx + dy * dy) * horiz);
-          bsum += cosAlpha > 0 ? std::pow(cosAlpha, exponent) * wt[k] : 0.0;
-        }
-      }
-      if (bsum > 0) {
-        for (std::size_t k = 0; k < nb; ++k) {
-          const double dx = w.li(s.border[k]) - ii, dy = w.lj(s.border[k]) - ij;
-          const double cosAlpha = (dx * nu.x() + dy * nu.y()) / (std::sqrt(dx * dx + dy * dy) * horiz);
-          wt[k] = cosAlpha > 0 ? std::pow(cosAlpha, exponent) * wt[k] : 0.0;
-        }
-        spread(bull, wt, bsum, acc);
-      } else {
-        spread(bull, wt, sum, acc);
-      }
+      // With no border node ahead of the face, the bulldozed part spreads like the rest.
+      if (bsum > 0) spread(bull, wt, nb, nb, bsum, acc);
+      else spread(bull, wt, 0, nb, sum, acc);
     }
   });
   // Integer sums: the same total whatever the split over threads.
