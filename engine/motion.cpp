@@ -40,7 +40,14 @@ std::size_t Trajectory::segment(double t) const {
   return std::size_t(std::max<std::ptrdiff_t>(0, it - keys_.begin() - 1));
 }
 
+Trajectory Trajectory::delayed(double delay) const {
+  Trajectory tr = *this;
+  tr.delay_ = delay;
+  return tr;
+}
+
 Pose Trajectory::pose(double t) const {
+  t = std::max(0.0, t - delay_);
   if (constant_) {
     Pose p = start_;
     p.position += twist_.linear * t;
@@ -58,6 +65,8 @@ Pose Trajectory::pose(double t) const {
 }
 
 Twist Trajectory::twist(double t) const {
+  if (t < delay_) return {};
+  t -= delay_;
   if (constant_) {
     Twist tw = twist_;
     if (lowered_ && start_.position.z() - descent_ * t > height_) tw.linear.z() = -descent_;

@@ -28,6 +28,9 @@ class Trajectory {
   static Trajectory lowered(const Pose& start, const Eigen::Vector3d& velocity, const Eigen::Vector3d& omega,
                             double height, double descent);
 
+  // Holds the start pose (zero twist) until `delay` [s], then runs as from t = 0.
+  Trajectory delayed(double delay) const;
+
   Pose pose(double t) const;
   Twist twist(double t) const;  // the derivative of pose(t) (right-continuous at keys)
 
@@ -35,6 +38,7 @@ class Trajectory {
   bool constant_ = true;
   bool lowered_ = false;
   double height_ = 0.0, descent_ = 0.0;
+  double delay_ = 0.0;
   Pose start_;
   Twist twist_;
   std::vector<Keyframe> keys_;

@@ -24,6 +24,7 @@ PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& pa
       const BodyContact& c = w.contacts[b];
       PressSample s;
       s.time = w.time;
+      s.position = w.bodies[b].pose().position;
       s.wrench = c.contact.total;
       s.sinkage = c.maxSinkage;
       s.area = c.area;

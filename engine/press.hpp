@@ -13,6 +13,7 @@ namespace scm {
 
 struct PressSample {
   double time = 0.0;  // [s]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // body reference point [m]
   kernels::Wrench wrench;
   double sinkage = 0.0;     // largest h0 - zb [m]
   double area = 0.0;        // footprint area [m^2]

@@ -26,12 +26,36 @@ std::string num(double v) {
 nlohmann::json volumeSummary(const SceneSpec& scene, const World& world) {
   const double cell = scene.model.grid.spacing * scene.model.grid.spacing;
   const double change = double(world.soil.sumUnits()) * HeightField::kUnit * cell;
-  return {{"displaced", world.displacedTotal},
+  // With deposition off the displaced soil is compacted away, not moved: the total then
+  // falls by exactly the displaced volume (relative error 1 by design), so "conserving"
+  // says which of the two a run is.
+  return {{"conserving", scene.model.options.soil.deposition},
+          {"displaced", world.displacedTotal},
           {"deposited", world.depositedTotal},
           {"eroded_net", double(world.erodedNetUnits) * HeightField::kUnit * cell},
           {"eroded_moved", world.erodedMovedTotal},
           {"total_change", change},
           {"relative_error", world.displacedTotal > 0 ? std::abs(change) / world.displacedTotal : 0.0}};
+}
+
+// FNV-1a over every touched node's (i, j, offset) in the tree's order: equal checksums
+// mean the same terrain to the last 10 nm unit (a .vdb file itself carries a random UUID).
+std::string terrainChecksum(const HeightField& field) {
+  std::uint64_t h = 14695981039346656037ull;
+  auto mix = [&](std::int64_t v) {
+    for (int b = 0; b < 8; ++b) {
+      h ^= std::uint64_t(v >> (8 * b)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  field.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    mix(i);
+    mix(j);
+    mix(u);
+  });
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", (unsigned long long)h);
+  return text;
 }
 
 nlohmann::json bekker(double n, double kc, double kphi) { return {{"n", n}, {"kc", kc}, {"kphi", kphi}}; }
@@ -169,7 +193,10 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
       double disp = 0, refill = 0, roll = 0, sink = 0, fromRuts = 0;
       std::size_t count = 0;
       for (std::size_t k = 0; k < r.series[b].size(); ++k) {
-        if (r.series[b][k].time < t0) continue;
+        const PressSample& sample = r.series[b][k];
+        const bool steady = scene.steadyX.empty() ? sample.time >= t0
+                                                  : sample.position.x() >= scene.steadyX[0] && sample.position.x() <= scene.steadyX[1];
+        if (!steady) continue;
         ++count;
         disp += r.series[b][k].displaced;
         refill += b > 0 ? r.series[b - 1][k].refillOnto : 0.0;
@@ -187,6 +214,7 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
                         {"total_displaced_from_ruts", double(world.ruts.removedFromRuts[b]) * cell},
                         {"total_refill_onto_rut", double(world.ruts.refillOnto[b]) * cell},
                         {"steady_from", t0},
+                        {"steady_x", scene.steadyX},
                         {"steady_steps", count}});
     }
   }
@@ -202,7 +230,8 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
             {"unconverged_steps", r.erosionUnconvergedSteps},
             {"moved_volume", world.erodedMovedTotal}}},
           {"terrain",
-           {{"spacing", scene.model.grid.spacing},
+           {{"checksum", terrainChecksum(world.soil)},
+            {"spacing", scene.model.grid.spacing},
             {"nodes", {scene.model.grid.nx, scene.model.grid.ny}},
             {"touched_nodes", world.soil.touchedNodes()},
             {"memory_bytes", world.soil.memoryBytes()},

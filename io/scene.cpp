@@ -255,6 +255,11 @@ SceneSpec readScene(const std::string& path) {
     s.png = o.boolean("png", true);
     s.levelSet = o.boolean("level_set", false);
     s.steadyFrom = o.number("steady_from", -1.0);
+    if (o.has("steady_x")) {
+      s.steadyX = o.numbers("steady_x", 2, 2);
+      if (!(s.steadyX[1] > s.steadyX[0]))
+        throwInput(path, o.field("steady_x"), formatValue(s.steadyX[1]), "needs x_b > x_a");
+    }
   }
   if (!root.has("bodies") || !j.at("bodies").is_array() || j.at("bodies").empty())
     throwInput(path, "bodies", "", "a press scene needs a non-empty list of bodies");
@@ -270,7 +275,16 @@ SceneSpec readScene(const std::string& path) {
     body.twist.linear = vec3(b, "velocity", Eigen::Vector3d::Zero());
     body.twist.angular = vec3(b, "angular_velocity", Eigen::Vector3d::Zero());
     body.path = Trajectory::constant(body.pose, body.twist.linear, body.twist.angular);
-    if (b.has("motion")) body.path = readMotion(b.child("motion"), body);
+    if (b.has("motion")) {
+      const JsonNode motion = b.child("motion");
+      body.path = readMotion(motion, body);
+      const double start = motion.number("start_time", 0.0);
+      if (start < 0) throwInput(path, motion.field("start_time"), formatValue(start), "must be >= 0 s");
+      if (start > 0) {
+        body.path = body.path.delayed(start);
+        body.twist = Twist{};
+      }
+    }
     body.mu = b.number("mu", std::tan(s.model.soil.phi));
     if (body.mu < 0) throwInput(path, b.field("mu"), formatValue(body.mu), "friction coefficient must be >= 0");
     body.vEps = b.positive("v_eps", 0.005);

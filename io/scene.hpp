@@ -38,6 +38,7 @@ struct SceneSpec {
   std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
   bool vdb = true, png = true, levelSet = false;
   double steadyFrom = -1.0;  // [s] start of the steady window for means (default: half the run)
+  std::vector<double> steadyX;  // [x_a, x_b] [m]: the steady window is where each body is in this stretch
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.

@@ -126,3 +126,29 @@ TEST(SoilDeformation, RakedBladePushesMostSoilAhead) {
   std::printf("blade: %.1f %% of the heaped soil in its lane ahead of it\n", 100.0 * double(ahead) / double(ahead + behind));
   EXPECT_GT(ahead, 2 * behind);
 }
+
+TEST(SoilDeformation, ProbePressedOnANodeLeavesASymmetricRim) {
+  // Pure vertical pressing of a probe centred on a node: the deposited rim is the same under
+  // the mirror images x -> -x, y -> -y and the transpose, up to the cumulative rounding
+  // (at most one 10 nm unit per footprint node).
+  scm::Model m = dlrA(0.01, 0.6, 0.6);  // node (30, 30) at the origin
+  m.options.soil.erosion = false;
+  scm::World w;
+  w.addBody(scm::Body("probe", scm::makeProbe(0.15, 0.05, 256, 0.005), 0.46, 0.005));
+  scm::Pose p;
+  p.position = {0, 0, 0};
+  const scm::PressResult r =
+      scm::runPress(m, w, {scm::Trajectory::constant(p, {0, 0, -0.1}, Eigen::Vector3d::Zero())}, 0.1, 3);
+  const double tol = double(r.series[0].back().nodes) + 1;
+  std::int64_t rim = 0;
+  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    if (u <= 0) return;
+    rim += u;
+    const std::int64_t a = i - 30, b = j - 30;
+    EXPECT_NEAR(u, w.soil.offset(30 - a, j), tol) << a << "," << b;
+    EXPECT_NEAR(u, w.soil.offset(i, 30 - b), tol) << a << "," << b;
+    EXPECT_NEAR(u, w.soil.offset(30 + b, 30 + a), tol) << a << "," << b;
+  });
+  EXPECT_GT(rim, 0);
+  EXPECT_EQ(w.soil.sumUnits(), 0);
+}

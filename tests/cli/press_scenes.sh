@@ -27,17 +27,25 @@ for b in s["bodies"]:
 t = s["terrain"]
 assert t["touched_nodes"] > 0
 v = s["volume"]
-assert v["relative_error"] <= 1e-6 and abs(v["displaced"] - v["deposited"]) <= 1e-12 + 1e-9 * v["displaced"], v
+if v["conserving"]:  # deposition on: every displaced unit is deposited, erosion only moves soil
+    assert v["relative_error"] <= 1e-6 and abs(v["displaced"] - v["deposited"]) <= 1e-12 + 1e-9 * v["displaced"], v
+else:  # deposition off: the soil volume falls by exactly the displaced volume
+    assert v["deposited"] == 0 and abs(v["total_change"] + v["displaced"]) <= 1e-9 * v["displaced"], v
+assert v["eroded_net"] == 0, v
 if name == "multipass":
     w = s["wheels"]
     assert [x["name"] for x in w] == ["wheel1", "wheel2", "wheel3"], w
     for x in w:
         assert {"displaced_volume", "refill_volume", "rolling_resistance", "sinkage"} <= set(x), x
-    for x in w[1:]:
-        # A following wheel at the same axle height displaces only soil put back into the rut.
-        assert x["displaced_volume"] > 0 and x["refill_volume"] > 0, x
-        assert x["displaced_refill"] >= 0.99 * x["displaced_volume"], x
-        assert x["displaced_volume"] < w[0]["displaced_volume"], (x, w[0])
+    for k, x in enumerate(w[1:], start=1):
+        # A following wheel at the same axle height displaces only soil that erosion moved
+        # back into the rut of the wheel ahead: more than zero, no more than that refill,
+        # and it meets less rolling resistance than the first wheel in fresh soil.
+        assert x["displaced_volume"] > 0, x
+        assert x["displaced_refill"] >= 0.999 * x["displaced_volume"], x
+        assert x["displaced_volume"] <= x["refill_volume"], x
+        assert x["total_displaced_from_ruts"] <= w[k - 1]["total_refill_onto_rut"], (x, w[k - 1])
+        assert x["rolling_resistance"] < w[0]["rolling_resistance"], (x, w[0])
     print("multipass wheels:", [(x["name"], x["displaced_volume"], x["refill_volume"], round(x["rolling_resistance"], 3)) for x in w])
 if name == "probe-10km-terrain":
     assert t["nodes"] == [1000001, 1000001]
