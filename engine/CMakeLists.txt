@@ -11,6 +11,7 @@ add_library(scm_engine STATIC
   model.cpp
   motion.cpp
   press.cpp
+  rig.cpp
   stage_contact.cpp
   stage_displacement.cpp
   stage_erosion.cpp

@@ -1,0 +1,42 @@
+#pragma once
+// A single-wheel test rig: the wheel's axle rides on a carriage that moves forward at a
+// prescribed speed and is free vertically, loaded by its weight W (mass x gravity, ramped
+// in) and damped near critically; the wheel spins at a prescribed angular speed (slip
+// s = 1 - v/(omega r)). The one-sided plastic contact ratchets an undamped wheel deeper at
+// every bounce, so the vertical motion is damped with zeta ~ 1 for the contact stiffness
+// k ~ (n + 1/2) W / z, and the damping is applied implicitly.
+#include <functional>
+#include <vector>
+
+#include "engine/model.hpp"
+#include "engine/world.hpp"
+
+namespace scm {
+
+struct RigSpec {
+  double mass = 10.0;         // carried mass [kg]
+  double gravity = 9.81;      // [m/s^2] (Earth 9.81, Mars 3.71, Moon 1.62)
+  double radius = 0.15;       // wheel radius [m]
+  double speed = 0.1;         // forward carriage speed [m/s]
+  double slip = 0.0;          // s = 1 - v / (omega r), in [-1, 1)
+  double rampTime = 0.5;      // load ramp [s]
+  double zeta = 1.0;          // damping ratio of the vertical motion
+  double startX = 0.0;        // axle x at t = 0 [m]
+  double startZ = 0.15;       // axle height at t = 0 [m] (wheel touching the surface)
+};
+
+struct RigSample {
+  double time = 0.0;          // [s]
+  double x = 0.0, z = 0.0;    // axle position [m]
+  double drawbarPull = 0.0;   // soil force on the wheel along +x: what the carriage must resist [N]
+  double torque = 0.0;        // driving torque about the axle (+y) to hold omega [N m]
+  double verticalForce = 0.0; // soil force on the wheel along +z [N]
+  double sinkage = 0.0;       // largest sinkage below the undisturbed surface [m]
+  double slip = 0.0;
+};
+
+// Runs the rig on world.bodies[0] (the wheel, axle at its reference point) for `steps` steps.
+std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, double dt, int steps,
+                              const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace scm

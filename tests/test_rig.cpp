@@ -1,0 +1,132 @@
+// The single-wheel rig against Bekker's static sinkage of a rigid wheel (spec §8), and the
+// stability of the carriage integration across time steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/mesh_generators.hpp"
+#include "engine/rig.hpp"
+
+namespace {
+
+scm::Soil drySand() {
+  scm::Soil s;
+  s.n = 1.1;
+  s.kc = 990;
+  s.kphi = 1528430;
+  s.c = 1040;
+  s.phi = s.repose = 28 * std::numbers::pi / 180;
+  return s;
+}
+
+// Reference (in the test, not the engine): the sinkage z0 at which the front arc of a rigid
+// wheel carries W under Bekker's law with the exact circular geometry,
+// W = b \int_0^{x_f} (kc/b + kphi) z(x)^n dx, z(x) = z0 - (r - sqrt(r^2 - x^2)).
+double bekkerExactSinkage(const scm::Soil& s, double W, double r, double b) {
+  auto load = [&](double z0) {
+    const double xf = std::sqrt(r * r - (r - z0) * (r - z0));
+    const int n = 4000;
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) {  // midpoint rule
+      const double x = (k + 0.5) * xf / n;
+      const double z = z0 - (r - std::sqrt(r * r - x * x));
+      sum += std::pow(std::max(z, 0.0), s.n) * xf / n;
+    }
+    return b * (s.kc / b + s.kphi) * sum;
+  };
+  double lo = 1e-6, hi = 0.5 * r;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (load(mid) < W ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Bekker's closed form (small sinkage): z0 = [3W / ((3 - n)(kc + b kphi) sqrt(D))]^(2/(2n+1)).
+double bekkerFormulaSinkage(const scm::Soil& s, double W, double r, double b) {
+  return std::pow(3 * W / ((3 - s.n) * (s.kc + b * s.kphi) * std::sqrt(2 * r)), 2 / (2 * s.n + 1));
+}
+
+struct Settled {
+  double sinkage, spread, verticalForce;
+};
+
+Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration = 12.0) {
+  scm::Model m;
+  m.soil = drySand();
+  m.grid.spacing = d;
+  m.grid.nx = std::int64_t(1.2 / d) + 1;
+  m.grid.ny = std::int64_t(0.4 / d) + 1;
+  m.grid.x0 = -0.3;
+  m.grid.y0 = -0.2;
+  if (bekkerAssumptions) {
+    m.options.centrality = scm::kernels::Centrality::Uniform;
+    m.options.contact.friction = false;
+    m.options.contact.bulldozing = false;
+  }
+  m.options.soil.deposition = false;
+  m.options.soil.erosion = false;
+  scm::World w;
+  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+  scm::RigSpec rig;
+  rig.mass = 100.0 / 9.81;
+  rig.gravity = 9.81;
+  rig.speed = 0.05;
+  rig.slip = 0.0;
+  rig.startX = -0.1;
+  const auto series = scm::runRig(m, w, rig, dt, int(std::lround(duration / dt)));
+  // Steady: the last 3 s.
+  double sum = 0, lo = 1e9, hi = -1e9, fz = 0;
+  std::size_t count = 0;
+  for (const auto& s : series) {
+    if (s.time < duration - 0.25 * duration) continue;  // steady: the last quarter
+    sum += s.sinkage;
+    fz += s.verticalForce;
+    lo = std::min(lo, s.sinkage);
+    hi = std::max(hi, s.sinkage);
+    ++count;
+  }
+  return {sum / double(count), hi - lo, fz / double(count)};
+}
+
+}  // namespace
+
+TEST(Rig, ReferenceSinkagesAreTheSpecValues) {
+  // spec §8: z0 = 19.75 mm by the formula, 19.69 mm with the exact circular geometry.
+  EXPECT_NEAR(bekkerFormulaSinkage(drySand(), 100, 0.15, 0.1), 0.01975, 0.00005);
+  EXPECT_NEAR(bekkerExactSinkage(drySand(), 100, 0.15, 0.1), 0.01969, 0.00005);
+}
+
+TEST(Rig, SlowlyRollingWheelSettlesAtBekkersSinkage) {
+  const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
+  const Settled s = rollSlowly(0.005, 0.01, true);
+  std::printf("d 5 mm: steady sinkage %.3f mm (band %.3f mm, Fz %.1f N) against Bekker %.3f mm: %+.2f %%\n",
+              1e3 * s.sinkage, 1e3 * s.spread, s.verticalForce, 1e3 * exact, 100 * (s.sinkage / exact - 1));
+  EXPECT_NEAR(s.verticalForce, 100.0, 1.0);
+  EXPECT_NEAR(s.sinkage / exact, 1.0, 0.03);
+}
+
+TEST(Rig, SinkageAgainstBekkerAtThreeSpacings) {
+  const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
+  for (double d : {0.01, 0.005, 0.0025}) {
+    const Settled s = rollSlowly(d, 0.01, true);
+    std::printf("d %.4f: Bekker assumptions %.3f mm (%+.2f %%)", d, 1e3 * s.sinkage, 100 * (s.sinkage / exact - 1));
+    const Settled full = rollSlowly(d, 0.01, false);
+    std::printf("; with friction, paper centrality, bulldozing %.3f mm (%+.2f %%)\n", 1e3 * full.sinkage,
+                100 * (full.sinkage / exact - 1));
+    EXPECT_GT(s.sinkage, 0.5 * exact);  // reported, asserted only at 5 mm (above)
+  }
+}
+
+TEST(Rig, CarriageIsStableAcrossTimeSteps) {
+  double ref = 0;
+  for (double dt : {1e-2, 1e-3, 1e-4}) {
+    const Settled s = rollSlowly(0.005, dt, true, 4.0);
+    std::printf("dt %.0e: steady sinkage %.3f mm, band %.3f mm\n", dt, 1e3 * s.sinkage, 1e3 * s.spread);
+    EXPECT_TRUE(std::isfinite(s.sinkage));
+    EXPECT_LT(s.spread, 0.1 * s.sinkage);  // bounded oscillation
+    if (ref == 0) ref = s.sinkage;
+    EXPECT_NEAR(s.sinkage / ref, 1.0, 0.02);
+  }
+}
