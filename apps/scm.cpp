@@ -12,6 +12,8 @@
 #include <memory>
 
 #include "apps/progress.hpp"
+#include "apps/references.hpp"
+#include "engine/slip_sweep.hpp"
 #include "engine/bevameter.hpp"
 #include "engine/errors.hpp"
 #include "engine/press.hpp"
@@ -66,6 +68,23 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     for (auto& [m, e] : summary["max_force_error"].items())
       std::printf("max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter.fitMinSinkage, m.c_str(),
                   100 * e.get<double>());
+  } else if (scene.scenario == scm::io::Scenario::WheelRig) {
+    scm::app::Progress bar("slip sweep");
+    scm::WheelSpec wheel{scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps};
+    const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
+                                         scene.rigSteadyFrom, std::ref(bar));
+    bar.finish();
+    summary = scm::io::writeRigOutputs(out, scene, sweep);
+    const double W = scene.rig.mass * scene.rig.gravity;
+    summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, W, scene.rig.radius, scene.wheelWidth);
+    std::printf("%-8s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]");
+    for (const auto& p : sweep)
+      std::printf("%-8.3f %12.3f %12.4f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage);
+    std::printf("Bekker sinkage (exact geometry, load %.1f N): %.3f mm\n", W, 1e3 * summary["bekker_exact"].get<double>());
+    if (plot && sweep.size() > 1) {
+      summary["files"]["plot"] = "sweep.png";
+      summary["plot"] = drawPlot("plot_slip_sweep.py", out);
+    }
   } else {
     scm::World world;
     std::vector<scm::Trajectory> paths;

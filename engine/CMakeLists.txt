@@ -12,6 +12,7 @@ add_library(scm_engine STATIC
   motion.cpp
   press.cpp
   rig.cpp
+  slip_sweep.cpp
   stage_contact.cpp
   stage_displacement.cpp
   stage_erosion.cpp

@@ -241,6 +241,47 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
           {"files", {{"series", "series.csv"}}}};
 }
 
+nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep) {
+  std::ostringstream series, table;
+  series << "slip,time_s,x_m,z_m,drawbar_pull_N,torque_Nm,vertical_force_N,sinkage_m\n";
+  table << "slip,drawbar_pull_N,drawbar_pull_min_N,drawbar_pull_max_N,torque_Nm,torque_min_Nm,torque_max_Nm,"
+           "sinkage_m,sinkage_min_m,sinkage_max_m,vertical_force_N\n";
+  nlohmann::json list = nlohmann::json::array();
+  for (const SweepPoint& p : sweep) {
+    for (const RigSample& s : p.series)
+      series << num(p.slip) << ',' << num(s.time) << ',' << num(s.x) << ',' << num(s.z) << ',' << num(s.drawbarPull)
+             << ',' << num(s.torque) << ',' << num(s.verticalForce) << ',' << num(s.sinkage) << '\n';
+    table << num(p.slip) << ',' << num(p.drawbarPull) << ',' << num(p.drawbarPullMin) << ',' << num(p.drawbarPullMax)
+          << ',' << num(p.torque) << ',' << num(p.torqueMin) << ',' << num(p.torqueMax) << ',' << num(p.sinkage) << ','
+          << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';
+    list.push_back({{"slip", p.slip},
+                    {"drawbar_pull", p.drawbarPull},
+                    {"drawbar_pull_min", p.drawbarPullMin},
+                    {"drawbar_pull_max", p.drawbarPullMax},
+                    {"torque", p.torque},
+                    {"torque_min", p.torqueMin},
+                    {"torque_max", p.torqueMax},
+                    {"sinkage", p.sinkage},
+                    {"sinkage_min", p.sinkageMin},
+                    {"sinkage_max", p.sinkageMax},
+                    {"vertical_force", p.verticalForce}});
+  }
+  writeFileAtomic(dir, "rig_series.csv", series.str());
+  writeFileAtomic(dir, "sweep.csv", table.str());
+  nlohmann::json out = {{"scenario", "wheel_rig"},
+                        {"sweep", list},
+                        {"load", scene.rig.mass * scene.rig.gravity},
+                        {"steady_from", scene.rigSteadyFrom},
+                        {"files", {{"series", "rig_series.csv"}, {"sweep", "sweep.csv"}}}};
+  if (sweep.size() == 1) {  // a single case: its steady values at the top level
+    out["sinkage"] = sweep[0].sinkage;
+    out["drawbar_pull"] = sweep[0].drawbarPull;
+    out["torque"] = sweep[0].torque;
+    out["vertical_force"] = sweep[0].verticalForce;
+  }
+  return out;
+}
+
 std::string writeSummary(const std::string& dir, const nlohmann::json& summary) {
   return writeFileAtomic(dir, "summary.json", summary.dump(2) + "\n");
 }

@@ -7,6 +7,7 @@
 
 #include "engine/bevameter.hpp"
 #include "engine/press.hpp"
+#include "engine/slip_sweep.hpp"
 #include "engine/world.hpp"
 #include "io/scene.hpp"
 
@@ -25,6 +26,9 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
 // series.csv (one row per body and step); returns the summary (not yet written).
 nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
                                  const World& world);
+
+// rig_series.csv, sweep.csv; returns the summary (not yet written).
+nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep);
 
 std::string writeSummary(const std::string& dir, const nlohmann::json& summary);
 

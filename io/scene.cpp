@@ -187,6 +187,31 @@ Trajectory readMotion(const JsonNode& n, BodySpec& body) {
   return t;
 }
 
+// "rig": the single-wheel test rig and its slips.
+void readRig(const JsonNode& n, SceneSpec& s) {
+  RigSpec& r = s.rig;
+  r.mass = n.positive("mass");
+  if (n.has("gravity") && n.j.at("gravity").is_string()) {
+    const std::string g = n.choice("gravity", {"earth", "mars", "moon"}, "earth");
+    r.gravity = g == "earth" ? 9.81 : g == "mars" ? 3.71 : 1.62;
+  } else {
+    r.gravity = n.positive("gravity", 9.81);
+  }
+  r.radius = n.positive("radius");
+  s.wheelWidth = n.positive("width");
+  r.speed = n.positive("speed");
+  r.rampTime = n.positive("ramp_time", r.rampTime);
+  r.zeta = n.number("zeta", r.zeta);
+  if (r.zeta < 0) throwInput(n.file, n.field("zeta"), formatValue(r.zeta), "damping ratio must be >= 0");
+  r.startX = n.number("start_x", s.bodies[0].pose.position.x());
+  r.startZ = n.number("start_z", r.radius);
+  s.slips = n.has("slips") ? n.numbers("slips", 1, 1000) : std::vector<double>{n.number("slip", 0.0)};
+  for (std::size_t i = 0; i < s.slips.size(); ++i)
+    if (!(s.slips[i] >= -1.0 && s.slips[i] < 1.0))
+      throwInput(n.file, n.field("slips") + "[" + std::to_string(i) + "]", formatValue(s.slips[i]), "slip must be in [-1, 1)");
+  s.rigSteadyFrom = n.number("steady_from", 0.75 * s.dt * s.steps);
+}
+
 }  // namespace
 
 ModelOptions readOptions(const JsonNode& o) {
@@ -223,7 +248,8 @@ SceneSpec readScene(const std::string& path) {
   SceneSpec s;
   s.file = path;
   s.name = root.string("name", fs::path(path).stem().string());
-  s.scenario = root.choice("scenario", {"bevameter", "press"}, "") == "bevameter" ? Scenario::Bevameter : Scenario::Press;
+  const std::string scenario = root.choice("scenario", {"bevameter", "press", "wheel_rig"}, "");
+  s.scenario = scenario == "bevameter" ? Scenario::Bevameter : scenario == "press" ? Scenario::Press : Scenario::WheelRig;
 
   if (!root.has("soil")) throwInput(path, "soil", "", "required soil (a file path or an object) is missing");
   if (j.at("soil").is_string()) {
@@ -289,6 +315,10 @@ SceneSpec readScene(const std::string& path) {
     if (body.mu < 0) throwInput(path, b.field("mu"), formatValue(body.mu), "friction coefficient must be >= 0");
     body.vEps = b.positive("v_eps", 0.005);
     s.bodies.push_back(std::move(body));
+  }
+  if (s.scenario == Scenario::WheelRig) {
+    if (s.bodies.size() != 1) throwInput(path, "bodies", std::to_string(s.bodies.size()), "a wheel rig carries exactly one body");
+    readRig(root.child("rig"), s);
   }
   return s;
 }

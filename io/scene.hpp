@@ -8,11 +8,12 @@
 #include "engine/body.hpp"
 #include "engine/model.hpp"
 #include "engine/motion.hpp"
+#include "engine/rig.hpp"
 #include "io/soil_json.hpp"
 
 namespace scm::io {
 
-enum class Scenario { Bevameter, Press };
+enum class Scenario { Bevameter, Press, WheelRig };
 
 struct BodySpec {
   std::string name;
@@ -34,6 +35,11 @@ struct SceneSpec {
   std::vector<BodySpec> bodies;
   double dt = 0.01;      // [s]
   int steps = 0;
+  // Single-wheel rig (scenario wheel_rig): the wheel is bodies[0].
+  RigSpec rig;
+  std::vector<double> slips;   // one rig run per slip
+  double rigSteadyFrom = 0.0;  // [s] start of the steady window
+  double wheelWidth = 0.0;     // [m] for the Bekker reference in the summary
   // Outputs of a press scene.
   std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
   bool vdb = true, png = true, levelSet = false;

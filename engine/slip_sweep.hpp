@@ -1,0 +1,33 @@
+#pragma once
+// A slip sweep on the single-wheel rig: one rig run per slip, in parallel over cases (each
+// case is deterministic on its own), reduced to means and min-max bands over a steady
+// window.
+#include <functional>
+#include <vector>
+
+#include "engine/mesh.hpp"
+#include "engine/rig.hpp"
+
+namespace scm {
+
+struct SweepPoint {
+  double slip = 0.0;
+  double drawbarPull = 0.0, drawbarPullMin = 0.0, drawbarPullMax = 0.0;  // [N]
+  double torque = 0.0, torqueMin = 0.0, torqueMax = 0.0;                 // [N m]
+  double sinkage = 0.0, sinkageMin = 0.0, sinkageMax = 0.0;              // [m]
+  double verticalForce = 0.0;                                             // [N]
+  std::vector<RigSample> series;
+};
+
+struct WheelSpec {
+  TriangleMesh mesh;
+  double mu = 0.5, vEps = 0.005;
+};
+
+// Runs every slip of `slips` (sorted ascending in the result) for `steps` steps of dt; the
+// means and bands are over samples with time >= steadyFrom [s].
+std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
+                                     const std::vector<double>& slips, double dt, int steps, double steadyFrom,
+                                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace scm
