@@ -16,6 +16,7 @@ kernels::ContactSoil contactSoil(const Soil& soil, double mu, double vEps) {
   s.mu = mu;
   s.vEps = vEps;
   s.bMin = soil.bMin;
+  s.shearK = soil.shearK;
   return s;
 }
 

@@ -42,8 +42,28 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   motion.velocity = body.twist().linear;
   motion.omega = body.twist().angular;
   const kernels::ContactSoil soil = contactSoil(m.soil, body.mu(), body.vEps());
+  kernels::ShearDisplacement shear;
+  if (m.options.contact.frictionModel == kernels::FrictionModel::JanosiHanamoto) {
+    // Carry each node's shear displacement over from the last step's window (0 for nodes
+    // that were not in contact then: leaving contact resets it).
+    const kernels::Window& win = s.field.win;
+    const kernels::Window& last = s.shearWindow;
+    s.shearBefore.assign(n, 0.0);
+    s.shearAfter.assign(n, 0.0);
+    for (int lj = 0; lj < win.ny; ++lj)
+      for (int li = 0; li < win.nx; ++li) {
+        const std::int64_t a = win.i0 + li - last.i0, c = win.j0 + lj - last.j0;
+        if (a >= 0 && c >= 0 && a < last.nx && c < last.ny && s.shearLast.size() == last.size())
+          s.shearBefore[win.index(li, lj)] = s.shearLast[last.index(int(a), int(c))];
+      }
+    shear = {&s.shearBefore, &s.shearAfter, w.dt};
+  }
   out.contact = kernels::contactForces(s.field, s.patches, s.gamma, soil, m.options.contact, motion, s.pressure,
-                                       s.force);
+                                       s.force, shear);
+  if (shear.current) {
+    s.shearLast.swap(s.shearAfter);
+    s.shearWindow = s.field.win;
+  }
 
   // Check after the stage: a non-finite node force becomes a counted warning, not a NaN
   // resultant that spreads into the driver.

@@ -43,6 +43,10 @@ struct BodyScratch {
   std::vector<std::uint8_t> lowered;    // node lowered to the body this step
   std::vector<std::uint8_t> room;       // the body leaves room for deposit above the node
   kernels::DepositionScratch deposition;
+  // Janosi-Hanamoto shear displacement: this step's (window-indexed) and the last step's
+  // with the window it was laid out in.
+  std::vector<double> shearBefore, shearAfter, shearLast;
+  kernels::Window shearWindow;
 };
 
 // The erosion pass's buffers and what its last step did.
@@ -83,6 +87,7 @@ struct World {
   std::vector<BodyScratch> scratch;   // one per body
   std::vector<BodyContact> contacts;  // one per body, from the last step
   double time = 0.0;                  // [s]
+  double dt = 0.0;                    // the current step [s]
   ErosionState erosion;
   RutLedger ruts;
   double displacedTotal = 0.0;        // [m^3] over all steps

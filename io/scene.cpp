@@ -226,6 +226,9 @@ ModelOptions readOptions(const JsonNode& o) {
                               : kernels::PressureDirection::Vertical;
   opt.contact.bulldozing = o.boolean("bulldozing", true);
   opt.contact.friction = o.boolean("friction", true);
+  opt.contact.frictionModel = o.choice("friction_model", {"coulomb", "janosi"}, "coulomb") == "coulomb"
+                                  ? kernels::FrictionModel::Coulomb
+                                  : kernels::FrictionModel::JanosiHanamoto;
   opt.deformation = o.boolean("deformation", true);
   opt.soil.deposition = o.boolean("deposition", true);
   opt.soil.exponent = o.integer("deposition_exponent", 3, 1, 5);

@@ -26,7 +26,9 @@ Wrench sum(const Wrench& a, const Wrench& b) { return {a.force + b.force, a.mome
 
 ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
                             const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
-                            std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force) {
+                            std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force,
+                            const ShearDisplacement& shear) {
+  const bool janosi = sw.frictionModel == FrictionModel::JanosiHanamoto && shear.previous && shear.current;
   ContactResult out;
   const Window& w = f.win;
   for (const Patch& patch : ps.patches) {
@@ -47,7 +49,7 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
             const double as = a / std::max(std::abs(nu.z()), soil.cosThetaMax);  // body surface area, §5
             const Eigen::Vector3d arm = x - motion.reference;
             const Eigen::Vector3d v = motion.velocity + motion.omega.cross(arm);
-            const double shear = soil.c + p * soil.tanPhi;  // Mohr-Coulomb strength [Pa]
+            const double strength = soil.c + p * soil.tanPhi;  // Mohr-Coulomb strength [Pa]
 
             // eq (5): sinkage resistance along the normal, or vertical (Bekker on a_i).
             const Eigen::Vector3d Fs = sw.direction == PressureDirection::Normal
@@ -57,15 +59,21 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
             if (sw.bulldozing) {
               // eq (6): only where the surface point moves horizontally into the soil.
               const Eigen::Vector3d nuh(nu.x(), nu.y(), 0.0);
-              if (nuh.norm() > 1e-9 && v.x() * nuh.x() + v.y() * nuh.y() > 0.0) Fb = -shear * as * nuh;
+              if (nuh.norm() > 1e-9 && v.x() * nuh.x() + v.y() * nuh.y() > 0.0) Fb = -strength * as * nuh;
             }
             Eigen::Vector3d Ff = Eigen::Vector3d::Zero();
             if (sw.friction) {
-              // eq (7): Coulomb capped by Mohr-Coulomb, regularised below v_eps.
               const Eigen::Vector3d vt = v - v.dot(nu) * nu;
               const double speed = vt.norm();
-              if (speed > 0.0) {
-                const double traction = std::min(soil.mu * p, shear) * std::min(1.0, speed / soil.vEps);
+              if (janosi) {
+                // spec §5: tau = (c + p tan phi)(1 - e^(-j/K)), j grown by |v_t| dt in contact.
+                const double j = (*shear.previous)[n] + speed * shear.dt;
+                (*shear.current)[n] = j;
+                const double tau = strength * (1.0 - std::exp(-j / soil.shearK));
+                if (speed > 0.0) Ff = -tau * as * (vt / speed);
+              } else if (speed > 0.0) {
+                // eq (7): Coulomb capped by Mohr-Coulomb, regularised below v_eps.
+                const double traction = std::min(soil.mu * p, strength) * std::min(1.0, speed / soil.vEps);
                 Ff = -traction * as * (vt / speed);
               }
             }

@@ -19,14 +19,29 @@ struct ContactSoil {
   double vEps = 0.005;    // friction regularisation speed [m/s]
   double bMin = 0.02;     // smallest plate size in Bekker's law [m]
   double cosThetaMax = 0.17364817766693041;  // cos 80 deg: cap of as_i on near-vertical faces
+  double shearK = 0.01;   // Janosi-Hanamoto shear deformation modulus K [m]
 };
 
 enum class PressureDirection { Normal, Vertical };
+
+enum class FrictionModel {
+  Coulomb,         // eq (7): min(mu p, c + p tan phi), regularised below v_eps
+  JanosiHanamoto,  // spec §5 extension: (c + p tan phi)(1 - exp(-j/K)), j the node's shear displacement
+};
 
 struct ContactSwitches {
   PressureDirection direction = PressureDirection::Normal;
   bool bulldozing = true;
   bool friction = true;
+  FrictionModel frictionModel = FrictionModel::Coulomb;
+};
+
+// Janosi-Hanamoto state: each node's accumulated shear displacement j [m] (window-indexed),
+// carried over while the node stays in contact; the kernel adds |v_t| dt.
+struct ShearDisplacement {
+  const std::vector<double>* previous = nullptr;  // j before this step (0 for nodes new to contact)
+  std::vector<double>* current = nullptr;         // j after this step
+  double dt = 0.0;                                // [s]
 };
 
 struct BodyMotion {
@@ -50,6 +65,7 @@ struct ContactResult {
 // per node (window-indexed) for the nodes of ps.order.
 ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
                             const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
-                            std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force);
+                            std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force,
+                            const ShearDisplacement& shear = {});
 
 }  // namespace scm::kernels

@@ -1,0 +1,100 @@
+// The Wong-Reece rigid-wheel model (spec §8; reference in the test, not the engine) beside
+// scm's single-wheel rig with Janosi-Hanamoto shear, on dry sand: both must agree on sign,
+// a monotonic rise of drawbar pull and torque with slip, and the levelling off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/mesh_generators.hpp"
+#include "engine/slip_sweep.hpp"
+
+namespace {
+
+struct Sand {
+  double n = 1.1, kc = 990, kphi = 1528430, c = 1040, phi = 28 * std::numbers::pi / 180, K = 0.025;
+};
+
+struct WongReece {
+  double sinkage, pull, torque;
+};
+
+// theta_m = (c1 + c2 s) theta_f, theta_r = 0; sigma from Bekker on the front and mirrored
+// behind theta_m; tau = (c + sigma tan phi)(1 - exp(-j/K)) with
+// j(theta) = r [(theta_f - theta) - (1 - s)(sin theta_f - sin theta)].
+WongReece wongReece(const Sand& s, double W, double r, double b, double slip) {
+  const double Kb = s.kc / b + s.kphi;
+  auto integrals = [&](double tf, double& fz, double& fx, double& T) {
+    const double tm = (0.4 + 0.15 * slip) * tf;
+    const int n = 2000;
+    fz = fx = T = 0;
+    for (int k = 0; k < n; ++k) {
+      const double th = (k + 0.5) * tf / n, dth = tf / n;
+      const double arg = th >= tm ? std::cos(th) - std::cos(tf)
+                                  : std::cos(tf - th / tm * (tf - tm)) - std::cos(tf);
+      const double sigma = Kb * std::pow(r, s.n) * std::pow(std::max(arg, 0.0), s.n);
+      const double j = r * ((tf - th) - (1 - slip) * (std::sin(tf) - std::sin(th)));
+      const double tau = (s.c + sigma * std::tan(s.phi)) * (1 - std::exp(-std::max(j, 0.0) / s.K));
+      fz += r * b * (sigma * std::cos(th) + tau * std::sin(th)) * dth;
+      fx += r * b * (tau * std::cos(th) - sigma * std::sin(th)) * dth;
+      T += r * r * b * tau * dth;
+    }
+  };
+  double lo = 1e-4, hi = 1.2, fz, fx, T;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    integrals(mid, fz, fx, T);
+    (fz < W ? lo : hi) = mid;
+  }
+  integrals(0.5 * (lo + hi), fz, fx, T);
+  return {r * (1 - std::cos(0.5 * (lo + hi))), fx, T};
+}
+
+}  // namespace
+
+TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
+  const Sand sand;
+  const std::vector<double> slips{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
+  scm::Model m;
+  m.soil.n = sand.n;
+  m.soil.kc = sand.kc;
+  m.soil.kphi = sand.kphi;
+  m.soil.c = sand.c;
+  m.soil.phi = m.soil.repose = sand.phi;
+  m.soil.shearK = sand.K;
+  m.grid.spacing = 0.005;
+  m.grid.nx = 241;
+  m.grid.ny = 81;
+  m.grid.x0 = -0.3;
+  m.grid.y0 = -0.2;
+  m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
+  scm::RigSpec rig;
+  rig.mass = 100 / 9.81;
+  rig.speed = 0.1;
+  rig.startX = -0.1;
+  const scm::WheelSpec wheel{scm::makeWheel(0.15, 0.1, 720, 20), std::tan(sand.phi), 0.005};
+  const auto sweep = scm::runSlipSweep(m, wheel, rig, slips, 0.01, 600, 4.0);
+  std::printf("| slip | scm pull [N] | W-R pull [N] | scm torque [N m] | W-R torque [N m] | scm sinkage [mm] | W-R sinkage [mm] |\n");
+  std::vector<WongReece> wr;
+  for (std::size_t k = 0; k < slips.size(); ++k) {
+    wr.push_back(wongReece(sand, 100, 0.15, 0.1, slips[k]));
+    std::printf("| %.2f | %.2f | %.2f | %.3f | %.3f | %.2f | %.2f |\n", slips[k], sweep[k].drawbarPull, wr[k].pull,
+                sweep[k].torque, wr[k].torque, 1e3 * sweep[k].sinkage, 1e3 * wr[k].sinkage);
+  }
+  for (std::size_t k = 1; k < slips.size(); ++k) {
+    // Both rise with slip (monotonic, to 1 % of the range)...
+    EXPECT_GE(sweep[k].drawbarPull, sweep[k - 1].drawbarPull - 0.01 * sweep.back().drawbarPull) << slips[k];
+    EXPECT_GE(wr[k].pull, wr[k - 1].pull) << slips[k];
+    EXPECT_GE(sweep[k].torque, sweep[k - 1].torque - 0.01 * sweep.back().torque) << slips[k];
+    EXPECT_GE(wr[k].torque, wr[k - 1].torque) << slips[k];
+  }
+  // ... from the same sign at high slip (traction) ...
+  EXPECT_GT(sweep.back().drawbarPull, 0);
+  EXPECT_GT(wr.back().pull, 0);
+  // ... and level off: the last slip interval adds less than the first per unit slip.
+  auto gain = [](double a0, double a1, double s0, double s1) { return (a1 - a0) / (s1 - s0); };
+  const std::size_t e = slips.size() - 1;
+  EXPECT_LT(gain(sweep[e - 1].drawbarPull, sweep[e].drawbarPull, slips[e - 1], slips[e]),
+            gain(sweep[0].drawbarPull, sweep[1].drawbarPull, slips[0], slips[1]));
+  EXPECT_LT(gain(wr[e - 1].pull, wr[e].pull, slips[e - 1], slips[e]), gain(wr[0].pull, wr[1].pull, slips[0], slips[1]));
+}
