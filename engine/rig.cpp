@@ -14,7 +14,7 @@ std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, doub
   if (w.bodies.empty()) throw std::invalid_argument("rig: no wheel");
   if (!(rig.mass > 0 && rig.gravity > 0 && rig.radius > 0 && rig.zeta >= 0))
     throw std::invalid_argument("rig: mass, gravity and radius must be > 0, zeta >= 0");
-  const double omega = drivenWheelOmega(rig.radius, rig.speed, rig.slip);
+  double omega = drivenWheelOmega(rig.radius, rig.speed, rig.slip);
   const double weight = rig.mass * rig.gravity;
   std::vector<RigSample> out;
   out.reserve(std::size_t(steps));
@@ -48,7 +48,12 @@ std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, doub
     s.torque = -c.contact.total.moment.y();
     s.verticalForce = Fz;
     s.sinkage = c.maxSinkage;
-    s.slip = rig.slip;
+    if (rig.spin != RigSpin::Prescribed) {
+      const double drive = rig.spin == RigSpin::Torque ? rig.driveTorque : 0.0;
+      const double D = rig.radius * rig.radius * wheel.mu() * std::max(W, 1e-9) / wheel.vEps();
+      omega += (drive + c.contact.total.moment.y()) / (rig.inertia / dt + D);
+    }
+    s.slip = omega > 0 ? 1.0 - rig.speed / (omega * rig.radius) : -1.0;
     out.push_back(s);
     if (progress) progress(std::size_t(k + 1), std::size_t(steps));
   }

@@ -13,7 +13,13 @@
 
 namespace scm {
 
+// How the wheel spins: at the prescribed slip, free (towed), or under a driving torque.
+enum class RigSpin { Prescribed, Towed, Torque };
+
 struct RigSpec {
+  RigSpin spin = RigSpin::Prescribed;
+  double driveTorque = 0.0;   // about +y, for RigSpin::Torque [N m]
+  double inertia = 0.02;      // wheel spin inertia [kg m^2]
   double mass = 10.0;         // carried mass [kg]
   double gravity = 9.81;      // [m/s^2] (Earth 9.81, Mars 3.71, Moon 1.62)
   double radius = 0.15;       // wheel radius [m]
@@ -35,6 +41,10 @@ struct RigSample {
   double slip = 0.0;
 };
 
+// A free or torque-driven wheel's spin is stiff under regularised friction (spec §5:
+// damping ~ r^2 mu W / v_eps against an inertia of ~0.02 kg m^2), so it is updated
+// implicitly: omega += (T_drive + M_soil) / (I/dt + D) with D = r^2 mu W / v_eps, an
+// upper bound of the soil's torque slope, which makes the update stable at any dt.
 // Runs the rig on world.bodies[0] (the wheel, axle at its reference point) for `steps` steps.
 std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, double dt, int steps,
                               const std::function<void(std::size_t, std::size_t)>& progress = {});

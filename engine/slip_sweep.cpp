@@ -24,12 +24,13 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
     SweepPoint& p = out[c];
     p.slip = r.slip;
     p.series = runRig(m, w, r, dt, steps);
-    double n = 0;
+    double n = 0, measuredSlip = 0;
     p.drawbarPullMin = p.torqueMin = p.sinkageMin = 1e300;
     p.drawbarPullMax = p.torqueMax = p.sinkageMax = -1e300;
     for (const RigSample& s : p.series) {
       if (s.time < steadyFrom) continue;
       n += 1;
+      measuredSlip += s.slip;
       p.drawbarPull += s.drawbarPull;
       p.torque += s.torque;
       p.sinkage += s.sinkage;
@@ -46,6 +47,7 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
       p.torque /= n;
       p.sinkage /= n;
       p.verticalForce /= n;
+      if (rig.spin != RigSpin::Prescribed) p.slip = measuredSlip / n;  // the slip the wheel found
     }
     const std::size_t d = ++done;
     if (progress) {

@@ -205,6 +205,10 @@ void readRig(const JsonNode& n, SceneSpec& s) {
   if (r.zeta < 0) throwInput(n.file, n.field("zeta"), formatValue(r.zeta), "damping ratio must be >= 0");
   r.startX = n.number("start_x", s.bodies[0].pose.position.x());
   r.startZ = n.number("start_z", r.radius);
+  const std::string spin = n.choice("spin", {"prescribed", "towed", "torque"}, "prescribed");
+  r.spin = spin == "prescribed" ? RigSpin::Prescribed : spin == "towed" ? RigSpin::Towed : RigSpin::Torque;
+  if (r.spin == RigSpin::Torque) r.driveTorque = n.number("torque");
+  r.inertia = n.positive("inertia", r.inertia);
   s.slips = n.has("slips") ? n.numbers("slips", 1, 1000) : std::vector<double>{n.number("slip", 0.0)};
   for (std::size_t i = 0; i < s.slips.size(); ++i)
     if (!(s.slips[i] >= -1.0 && s.slips[i] < 1.0))

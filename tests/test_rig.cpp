@@ -130,3 +130,47 @@ TEST(Rig, CarriageIsStableAcrossTimeSteps) {
     EXPECT_NEAR(s.sinkage / ref, 1.0, 0.02);
   }
 }
+
+TEST(Rig, TowedWheelFindsItsSpinAndNeedsPulling) {
+  // A free-rolling (towed) wheel: its spin is solved implicitly each step; the soil's torque
+  // about the axle then vanishes on average and the carriage must pull it (negative drawbar pull).
+  for (auto model : {scm::kernels::FrictionModel::Coulomb, scm::kernels::FrictionModel::JanosiHanamoto}) {
+    scm::Model m;
+    m.soil = drySand();
+    m.soil.shearK = 0.025;
+    m.grid.spacing = 0.005;
+    m.grid.nx = 241;
+    m.grid.ny = 81;
+    m.grid.x0 = -0.3;
+    m.grid.y0 = -0.2;
+    m.options.contact.frictionModel = model;
+    scm::World w;
+    w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+    scm::RigSpec rig;
+    rig.mass = 100 / 9.81;
+    rig.speed = 0.1;
+    rig.startX = -0.1;
+    rig.spin = scm::RigSpin::Towed;
+    for (double dt : {0.01, 0.001}) {
+      scm::World fresh;
+      fresh.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+      const auto series = scm::runRig(m, fresh, rig, dt, int(std::lround(6.0 / dt)));
+      double pull = 0, torque = 0, slip = 0, count = 0;
+      for (const auto& s : series)
+        if (s.time >= 4.0) {
+          pull += s.drawbarPull;
+          torque += s.torque;
+          slip += s.slip;
+          ++count;
+        }
+      pull /= count;
+      torque /= count;
+      slip /= count;
+      std::printf("towed (%s, dt %g): pull %.2f N, soil torque %.4f N m, slip %.4f\n",
+                  model == scm::kernels::FrictionModel::Coulomb ? "coulomb" : "janosi", dt, pull, torque, slip);
+      EXPECT_LT(pull, -1.0);
+      EXPECT_LT(std::abs(torque), 0.05);  // no driving torque: the soil's moment balances out
+      EXPECT_LT(std::abs(slip), 0.1);
+    }
+  }
+}
