@@ -6,6 +6,7 @@ add_executable(scm_bench
   bench_centrality.cpp
   bench_contact.cpp
   bench_step.cpp
-  bench_erosion.cpp)
+  bench_erosion.cpp
+  bench_rig.cpp)
 target_link_libraries(scm_bench PRIVATE scm TBB::tbb benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(scm_bench PRIVATE ${SCM_WARNINGS})
