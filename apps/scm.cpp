@@ -76,11 +76,13 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     bar.finish();
     summary = scm::io::writeRigOutputs(out, scene, sweep);
     const double W = scene.rig.mass * scene.rig.gravity;
-    summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, W, scene.rig.radius, scene.wheelWidth);
+    const double perWheel = W / double(scene.rig.wheelOffsets.size());
+    summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
     std::printf("%-8s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]");
     for (const auto& p : sweep)
       std::printf("%-8.3f %12.3f %12.4f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage);
-    std::printf("Bekker sinkage (exact geometry, load %.1f N): %.3f mm\n", W, 1e3 * summary["bekker_exact"].get<double>());
+    std::printf("Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm\n", perWheel,
+                1e3 * summary["bekker_exact"].get<double>());
     if (plot && sweep.size() > 1) {
       summary["files"]["plot"] = "sweep.png";
       summary["plot"] = drawPlot("plot_slip_sweep.py", out);

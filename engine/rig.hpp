@@ -5,6 +5,7 @@
 // s = 1 - v/(omega r)). The one-sided plastic contact ratchets an undamped wheel deeper at
 // every bounce, so the vertical motion is damped with zeta ~ 1 for the contact stiffness
 // k ~ (n + 1/2) W / z, and the damping is applied implicitly.
+#include <Eigen/Core>
 #include <functional>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct RigSpec {
   double zeta = 1.0;          // damping ratio of the vertical motion
   double startX = 0.0;        // axle x at t = 0 [m]
   double startZ = 0.15;       // axle height at t = 0 [m] (wheel touching the surface)
+  // Wheels on the carriage (a tethered rover: several), axle positions (x, y) relative to
+  // the carriage reference [m]. Each rides on its own vertical slide carrying an equal share
+  // of the load: an ideal load-equalising suspension (every wheel carries W / count).
+  std::vector<Eigen::Vector2d> wheelOffsets{Eigen::Vector2d::Zero()};
 };
 
 struct RigSample {
@@ -41,12 +46,22 @@ struct RigSample {
   double slip = 0.0;
 };
 
+// Per wheel, per step (multi-wheel rigs).
+struct RigWheelSample {
+  double drawbarPull = 0.0, torque = 0.0, verticalForce = 0.0, sinkage = 0.0;  // [N], [N m], [N], [m]
+  double rolling = 0.0;  // compaction + bulldozing resistance along -x, eqs (5)-(6) [N]
+};
+
 // A free or torque-driven wheel's spin is stiff under regularised friction (spec §5:
 // damping ~ r^2 mu W / v_eps against an inertia of ~0.02 kg m^2), so it is updated
 // implicitly: omega += (T_drive + M_soil) / (I/dt + D) with D = r^2 mu W / v_eps, an
 // upper bound of the soil's torque slope, which makes the update stable at any dt.
-// Runs the rig on world.bodies[0] (the wheel, axle at its reference point) for `steps` steps.
+// Runs the rig for `steps` steps; world.bodies[k] is the wheel at rig.wheelOffsets[k] (axle
+// at its reference point). A sample sums the wheels' pull and torque (a rover's drawbar pull
+// is the tether force), adds their vertical forces and takes the largest sinkage; perWheel,
+// if given, receives every wheel's own values per step.
 std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, double dt, int steps,
-                              const std::function<void(std::size_t, std::size_t)>& progress = {});
+                              const std::function<void(std::size_t, std::size_t)>& progress = {},
+                              std::vector<std::vector<RigWheelSample>>* perWheel = nullptr);
 
 }  // namespace scm

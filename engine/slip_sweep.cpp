@@ -18,12 +18,36 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
   std::mutex report;
   tbb::parallel_for(std::size_t(0), sorted.size(), [&](std::size_t c) {
     World w;
-    w.addBody(Body("wheel", wheel.mesh, wheel.mu, wheel.vEps));
+    for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) w.addBody(Body("wheel", wheel.mesh, wheel.mu, wheel.vEps));
     RigSpec r = rig;
     r.slip = sorted[c];
     SweepPoint& p = out[c];
     p.slip = r.slip;
-    p.series = runRig(m, w, r, dt, steps);
+    std::vector<std::vector<RigWheelSample>> perWheel;
+    p.series = runRig(m, w, r, dt, steps, {}, &perWheel);
+    p.wheels.assign(perWheel.size(), {});
+    for (std::size_t k = 0; k < perWheel.size(); ++k) {
+      double count = 0;
+      for (std::size_t i = 0; i < perWheel[k].size(); ++i) {
+        if (p.series[i].time < steadyFrom) continue;
+        const RigWheelSample& s = perWheel[k][i];
+        RigWheelSample& a = p.wheels[k];
+        a.drawbarPull += s.drawbarPull;
+        a.torque += s.torque;
+        a.verticalForce += s.verticalForce;
+        a.sinkage += s.sinkage;
+        a.rolling += s.rolling;
+        ++count;
+      }
+      if (count > 0) {
+        RigWheelSample& a = p.wheels[k];
+        a.drawbarPull /= count;
+        a.torque /= count;
+        a.verticalForce /= count;
+        a.sinkage /= count;
+        a.rolling /= count;
+      }
+    }
     double n = 0, measuredSlip = 0;
     p.drawbarPullMin = p.torqueMin = p.sinkageMin = 1e300;
     p.drawbarPullMax = p.torqueMax = p.sinkageMax = -1e300;

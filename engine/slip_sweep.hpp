@@ -17,6 +17,7 @@ struct SweepPoint {
   double sinkage = 0.0, sinkageMin = 0.0, sinkageMax = 0.0;              // [m]
   double verticalForce = 0.0;                                             // [N]
   std::vector<RigSample> series;
+  std::vector<RigWheelSample> wheels;  // per wheel: means over the steady window
 };
 
 struct WheelSpec {

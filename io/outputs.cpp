@@ -254,7 +254,12 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
     table << num(p.slip) << ',' << num(p.drawbarPull) << ',' << num(p.drawbarPullMin) << ',' << num(p.drawbarPullMax)
           << ',' << num(p.torque) << ',' << num(p.torqueMin) << ',' << num(p.torqueMax) << ',' << num(p.sinkage) << ','
           << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';
-    list.push_back({{"slip", p.slip},
+    nlohmann::json wheels = nlohmann::json::array();
+    for (const RigWheelSample& w : p.wheels)
+      wheels.push_back({{"drawbar_pull", w.drawbarPull}, {"torque", w.torque}, {"vertical_force", w.verticalForce},
+                        {"sinkage", w.sinkage}, {"rolling_resistance", w.rolling}});
+    list.push_back({{"wheels", wheels},
+                    {"slip", p.slip},
                     {"drawbar_pull", p.drawbarPull},
                     {"drawbar_pull_min", p.drawbarPullMin},
                     {"drawbar_pull_max", p.drawbarPullMax},

@@ -205,6 +205,19 @@ void readRig(const JsonNode& n, SceneSpec& s) {
   if (r.zeta < 0) throwInput(n.file, n.field("zeta"), formatValue(r.zeta), "damping ratio must be >= 0");
   r.startX = n.number("start_x", s.bodies[0].pose.position.x());
   r.startZ = n.number("start_z", r.radius);
+  if (n.has("wheels")) {  // a multi-wheel carriage (tethered rover): axle (x, y) offsets [m]
+    const nlohmann::json& list = n.j.at("wheels");
+    if (!list.is_array() || list.empty())
+      throwInput(n.file, n.field("wheels"), "", "must be a non-empty list of [x, y] axle offsets");
+    r.wheelOffsets.clear();
+    const JsonNode wheels{list, n.file, n.field("wheels")};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const nlohmann::json holder{{"xy", list[i]}};  // JsonNode keeps a reference: name it
+      const JsonNode e{holder, n.file, wheels.path + "[" + std::to_string(i) + "]"};
+      const auto xy = e.numbers("xy", 2, 2);
+      r.wheelOffsets.emplace_back(xy[0], xy[1]);
+    }
+  }
   const std::string spin = n.choice("spin", {"prescribed", "towed", "torque"}, "prescribed");
   r.spin = spin == "prescribed" ? RigSpin::Prescribed : spin == "towed" ? RigSpin::Towed : RigSpin::Torque;
   if (r.spin == RigSpin::Torque) r.driveTorque = n.number("torque");
