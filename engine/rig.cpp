@@ -45,11 +45,14 @@ std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, doub
     for (std::size_t k = 0; k < nw; ++k) {
       const BodyContact& c = w.contacts[k];
       const double Fz = c.contact.total.force.z();
-      // Vertical slide: m z'' = Fz - W(t) - c z', damping implicit (stable at any dt).
+      // Vertical slide: m z'' = Fz(z) - W(t) - c z', backward Euler on the contact force
+      // linearised with the stiffness estimate k (Fz grows by k per metre of sinkage) and on
+      // the damping: (m + dt c + dt^2 k) v' = m v + dt (Fz - W). Stable at any dt, also on
+      // stiff soils whose one-sided contact would otherwise chatter step to step.
       const double sinkage = std::max(c.maxSinkage, 1e-3);
       const double stiffness = (m.soil.n + 0.5) * std::max(W, 1e-9) / sinkage;
       const double damping = 2.0 * rig.zeta * std::sqrt(stiffness * massShare);
-      vz[k] = (vz[k] + dt * (Fz - W) / massShare) / (1.0 + dt * damping / massShare);
+      vz[k] = (massShare * vz[k] + dt * (Fz - W)) / (massShare + dt * damping + dt * dt * stiffness);
       if (k == 0) s.z = z[0];
       z[k] += dt * vz[k];
       s.drawbarPull += c.contact.total.force.x();

@@ -4,7 +4,7 @@
 // in) and damped near critically; the wheel spins at a prescribed angular speed (slip
 // s = 1 - v/(omega r)). The one-sided plastic contact ratchets an undamped wheel deeper at
 // every bounce, so the vertical motion is damped with zeta ~ 1 for the contact stiffness
-// k ~ (n + 1/2) W / z, and the damping is applied implicitly.
+// k ~ (n + 1/2) W / z, and both the damping and the linearised contact force are implicit.
 #include <Eigen/Core>
 #include <functional>
 #include <vector>
