@@ -18,55 +18,24 @@
 
 #include "engine/base_surface.hpp"
 #include "engine/errors.hpp"
+#include "test_support.hpp"
 #include "io/dem.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
+using scm::testing::contains;
+using scm::testing::inputErrorOf;
+using scm::testing::writeFile;
 
-// A fresh folder per test and process, removed afterwards, so parallel ctest runs do not collide.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("scm_dem_" + std::to_string(::getpid()) + "_" + std::string(info ? info->name() : "x"));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  fs::path dir_;
+struct TempDir : scm::testing::TempDir {
+  TempDir() : scm::testing::TempDir("scm_dem") {}
 };
 
-std::string writeFile(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  return path;
-}
+namespace fs = std::filesystem;
 
-std::string inputErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const scm::InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected scm::InputError, got std::exception: " << e.what();
-    return "";
-  } catch (...) {
-    ADD_FAILURE() << "expected scm::InputError, got a non-standard exception";
-    return "";
-  }
-  ADD_FAILURE() << "expected scm::InputError, nothing was thrown";
-  return "";
-}
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+
 
 // Heights [m] of sample (i, j), j counted from the south; not bilinear, so a misplaced
 // sample or a wrong flip shows.

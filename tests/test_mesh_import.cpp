@@ -17,61 +17,28 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "test_support.hpp"
 #include "engine/mesh.hpp"
 #include "io/mesh_import.hpp"
 
 namespace {
+
+using scm::testing::contains;
+using scm::testing::inputErrorOf;
+using scm::testing::writeFile;
+
+struct TempDir : scm::testing::TempDir {
+  TempDir() : scm::testing::TempDir("scm_mesh_import") {}
+};
 
 namespace fs = std::filesystem;
 using scm::io::importMesh;
 using scm::io::MeshImportOptions;
 using scm::io::UpAxis;
 
-// A fresh folder per test and process, removed afterwards, so parallel ctest runs do not collide.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("scm_mesh_import_" + std::to_string(::getpid()) + "_" + std::string(info ? info->name() : "x"));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
 
- private:
-  fs::path dir_;
-};
 
-std::string writeFile(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  return path;
-}
 
-// The InputError message of f(), or "" with a test failure when f() throws nothing or
-// something else.
-std::string inputErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const scm::InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected scm::InputError, got std::exception: " << e.what();
-    return "";
-  } catch (...) {
-    ADD_FAILURE() << "expected scm::InputError, got a non-standard exception";
-    return "";
-  }
-  ADD_FAILURE() << "expected scm::InputError, nothing was thrown";
-  return "";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // Signed volume by the divergence theorem [m^3]: positive for outward winding, and its sign
 // flips under a reflection, so it tells a proper rotation from an improper one.

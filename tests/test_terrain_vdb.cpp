@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "test_support.hpp"
 #include "engine/height_field.hpp"
 #include "engine/model.hpp"
 #include "io/terrain_image.hpp"
@@ -28,29 +29,14 @@
 
 namespace {
 
+using scm::testing::inputErrorOf;
+
+struct TempDir : scm::testing::TempDir {
+  TempDir() : scm::testing::TempDir("scm_terrain_vdb") {}
+};
+
 namespace fs = std::filesystem;
 
-// A fresh folder per test and process, removed afterwards, so parallel ctest runs do not collide.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("scm_terrain_vdb_" + std::to_string(::getpid()) + "_" +
-                                        std::string(info ? info->test_suite_name() : "x") + "_" +
-                                        std::string(info ? info->name() : "x"));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  const fs::path& path() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
 
 constexpr double kBaseZ = 1000.0;  // flat base [m]: absolute heights far from 0
 constexpr double kD = 0.01;        // spacing [m]
@@ -101,18 +87,6 @@ Rect bboxOf(const Rect& a, const Rect& b) {
   return {std::min(a.i0, b.i0), std::min(a.j0, b.j0), std::max(a.i1, b.i1), std::max(a.j1, b.j1)};
 }
 
-std::string inputErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const scm::InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected scm::InputError, got std::exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected scm::InputError, nothing thrown";
-  return "";
-}
 
 struct VdbFile {
   openvdb::MetaMap::Ptr meta;
