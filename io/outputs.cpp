@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "io/temporary_path.hpp"
 
 namespace scm::io {
 namespace {
@@ -70,7 +71,7 @@ void ensureDirectory(const std::string& dir) {
 
 std::string writeFileAtomic(const std::string& dir, const std::string& name, const std::string& text) {
   const fs::path final = fs::path(dir) / name;
-  const fs::path tmp = fs::path(dir) / ("." + name + ".tmp");
+  const fs::path tmp = temporarySibling(final);
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
@@ -130,12 +131,14 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
           << ',' << num(f.n) << ',' << num(en) << ',' << num(soil.kc) << ',' << num(f.kc) << ',' << num(ekc) << ','
           << num(soil.kphi) << ',' << num(f.kphi) << ',' << num(ekphi);
     // The paper's Tab. 2 row at the same resolution, where it has one.
-    std::string paperRow = ",,,";
+    bool paperRow = false;
     for (const auto& row : paper)
-      if (std::abs(row["resolution"].get<double>() - id.resolution) < 1e-9)
-        paperRow = "," + num(row["n"].get<double>()) + "," + num(row["kc"].get<double>()) + "," +
-                   num(row["kphi"].get<double>());
-    table << paperRow << '\n';
+      if (!paperRow && std::abs(row["resolution"].get<double>() - id.resolution) < 1e-9) {
+        table << ',' << num(row["n"].get<double>()) << ',' << num(row["kc"].get<double>()) << ','
+              << num(row["kphi"].get<double>());
+        paperRow = true;
+      }
+    table << (paperRow ? "" : ",,,") << '\n';
     ident.push_back({{"method", methodName(id.method)},
                      {"probe", probeName(id.probe)},
                      {"resolution", id.resolution},

@@ -13,6 +13,7 @@
 
 #include "engine/errors.hpp"
 #include "io/region_heights.hpp"
+#include "io/temporary_path.hpp"
 #include "io/terrain_vdb.hpp"
 
 namespace scm::io {
@@ -148,12 +149,7 @@ void writeTerrainPng(const std::string& path, const Model& model, const HeightFi
                   static_cast<long long>(r.j0), static_cast<long long>(r.i1), static_cast<long long>(r.j1));
 
   const fs::path final(path);
-  std::string tmpName(".");  // built by appends: GCC 12 warns falsely (-Wrestrict) on "." + string
-  tmpName += final.filename().string();
-  tmpName += '.';
-  tmpName += std::to_string(::getpid());
-  tmpName += ".tmp";
-  const fs::path tmp = final.parent_path() / tmpName;
+  const fs::path tmp = temporarySibling(final);
   PngOut o;
   o.width = png_uint_32(width);
   o.height = png_uint_32(height);

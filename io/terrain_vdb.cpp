@@ -16,6 +16,7 @@
 
 #include "engine/errors.hpp"
 #include "io/region_heights.hpp"
+#include "io/temporary_path.hpp"
 
 namespace scm::io {
 namespace {
@@ -209,12 +210,7 @@ void writeTerrainVdb(const std::string& path, const Model& model, const HeightFi
   }
 
   const fs::path final(path);
-  std::string tmpName(".");  // built by appends: GCC 12 warns falsely (-Wrestrict) on "." + string
-  tmpName += final.filename().string();
-  tmpName += '.';
-  tmpName += std::to_string(::getpid());
-  tmpName += ".tmp";
-  const fs::path tmp = final.parent_path() / tmpName;
+  const fs::path tmp = temporarySibling(final);
   try {
     openvdb::io::File(tmp.string()).write(grids, meta);
     // File::write does not report a failed flush: read the header and grid table back (cheap,
