@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 
 #include "apps/progress.hpp"
 #include "apps/references.hpp"
@@ -71,10 +72,33 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   } else if (scene.scenario == scm::io::Scenario::WheelRig) {
     scm::app::Progress bar("slip sweep");
     scm::WheelSpec wheel{scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps};
+    // Each case's deformed terrain, written as its case ends (cases run in parallel).
+    std::mutex written;
+    std::vector<nlohmann::json> terrains(scene.slips.size());
+    auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "slip%.3f", slip);
+      nlohmann::json t = {{"slip", slip}};
+      std::lock_guard<std::mutex> lock(written);
+      if (scene.vdb) {
+        scm::io::TerrainVdbOptions o;
+        o.levelSet = scene.levelSet;
+        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
+                                 world.soil, o);
+        t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
+      }
+      if (scene.png) {
+        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
+                                 world.soil);
+        t["png"] = "terrain_" + std::string(tag) + ".png";
+      }
+      terrains[c] = t;
+    };
     const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
-                                         scene.rigSteadyFrom, std::ref(bar));
+                                         scene.rigSteadyFrom, std::ref(bar), terrain);
     bar.finish();
     summary = scm::io::writeRigOutputs(out, scene, sweep);
+    summary["terrains"] = terrains;
     const double W = scene.rig.mass * scene.rig.gravity;
     const double perWheel = W / double(scene.rig.wheelOffsets.size());
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);

@@ -24,6 +24,7 @@ struct RigSpec {
   double mass = 10.0;         // carried mass [kg]
   double gravity = 9.81;      // [m/s^2] (Earth 9.81, Mars 3.71, Moon 1.62)
   double radius = 0.15;       // wheel radius [m]
+  double width = 0.1;         // wheel width [m] (the lane whose surface a wheel meets)
   double speed = 0.1;         // forward carriage speed [m/s]
   double slip = 0.0;          // s = 1 - v / (omega r), in [-1, 1)
   double rampTime = 0.5;      // load ramp [s]
@@ -50,6 +51,10 @@ struct RigSample {
 struct RigWheelSample {
   double drawbarPull = 0.0, torque = 0.0, verticalForce = 0.0, sinkage = 0.0;  // [N], [N m], [N], [m]
   double rolling = 0.0;  // compaction + bulldozing resistance along -x, eqs (5)-(6) [N]
+  // The surface the wheel meets: the mean soil height over its lane (|y - y_axle| <= width/2)
+  // one radius ahead of the axle, beyond its contact front, and the depth of the wheel's
+  // lowest point below it [m]. In a rut this is the rut the wheels ahead left.
+  double surfaceAhead = 0.0, sinkageBelowMet = 0.0;
 };
 
 // A free or torque-driven wheel's spin is stiff under regularised friction (spec §5:

@@ -10,7 +10,8 @@ namespace scm {
 
 std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
                                      const std::vector<double>& slips, double dt, int steps, double steadyFrom,
-                                     const std::function<void(std::size_t, std::size_t)>& progress) {
+                                     const std::function<void(std::size_t, std::size_t)>& progress,
+                                     const SweepCaseDone& caseDone) {
   std::vector<double> sorted = slips;
   std::sort(sorted.begin(), sorted.end());
   std::vector<SweepPoint> out(sorted.size());
@@ -25,6 +26,7 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
     p.slip = r.slip;
     std::vector<std::vector<RigWheelSample>> perWheel;
     p.series = runRig(m, w, r, dt, steps, {}, &perWheel);
+    if (caseDone) caseDone(c, r.slip, w);
     p.wheels.assign(perWheel.size(), {});
     for (std::size_t k = 0; k < perWheel.size(); ++k) {
       double count = 0;
@@ -37,6 +39,8 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
         a.verticalForce += s.verticalForce;
         a.sinkage += s.sinkage;
         a.rolling += s.rolling;
+        a.surfaceAhead += s.surfaceAhead;
+        a.sinkageBelowMet += s.sinkageBelowMet;
         ++count;
       }
       if (count > 0) {
@@ -46,6 +50,8 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
         a.verticalForce /= count;
         a.sinkage /= count;
         a.rolling /= count;
+        a.surfaceAhead /= count;
+        a.sinkageBelowMet /= count;
       }
     }
     double n = 0, measuredSlip = 0;

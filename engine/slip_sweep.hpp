@@ -25,10 +25,16 @@ struct WheelSpec {
   double mu = 0.5, vEps = 0.005;
 };
 
+// Called once per case when its run ends, from the thread that ran it (cases run in
+// parallel: guard shared state), with the case's index in the sorted result, its slip and
+// its world (the deformed terrain).
+using SweepCaseDone = std::function<void(std::size_t, double, const World&)>;
+
 // Runs every slip of `slips` (sorted ascending in the result) for `steps` steps of dt; the
 // means and bands are over samples with time >= steadyFrom [s].
 std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
                                      const std::vector<double>& slips, double dt, int steps, double steadyFrom,
-                                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                     const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                     const SweepCaseDone& caseDone = {});
 
 }  // namespace scm

@@ -259,8 +259,11 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
           << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';
     nlohmann::json wheels = nlohmann::json::array();
     for (const RigWheelSample& w : p.wheels)
-      wheels.push_back({{"drawbar_pull", w.drawbarPull}, {"torque", w.torque}, {"vertical_force", w.verticalForce},
-                        {"sinkage", w.sinkage}, {"rolling_resistance", w.rolling}});
+      wheels.push_back({{"x_offset", scene.rig.wheelOffsets[&w - p.wheels.data()].x()},
+                        {"y_offset", scene.rig.wheelOffsets[&w - p.wheels.data()].y()},
+                        {"drawbar_pull", w.drawbarPull}, {"torque", w.torque}, {"vertical_force", w.verticalForce},
+                        {"sinkage", w.sinkage}, {"rolling_resistance", w.rolling},
+                        {"surface_ahead", w.surfaceAhead}, {"sinkage_below_met_surface", w.sinkageBelowMet}});
     list.push_back({{"wheels", wheels},
                     {"slip", p.slip},
                     {"drawbar_pull", p.drawbarPull},
@@ -274,13 +277,26 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
                     {"sinkage_max", p.sinkageMax},
                     {"vertical_force", p.verticalForce}});
   }
+  // Per wheel (a rover: which wheel meets which rut): steady means per slip.
+  std::ostringstream perWheel;
+  perWheel << "slip,wheel,x_offset_m,y_offset_m,drawbar_pull_N,torque_Nm,vertical_force_N,rolling_resistance_N,"
+              "sinkage_m,surface_ahead_m,sinkage_below_met_surface_m\n";
+  for (const SweepPoint& p : sweep)
+    for (std::size_t k = 0; k < p.wheels.size(); ++k) {
+      const RigWheelSample& w = p.wheels[k];
+      const Eigen::Vector2d& o = scene.rig.wheelOffsets[k];
+      perWheel << num(p.slip) << ',' << k << ',' << num(o.x()) << ',' << num(o.y()) << ',' << num(w.drawbarPull) << ','
+               << num(w.torque) << ',' << num(w.verticalForce) << ',' << num(w.rolling) << ',' << num(w.sinkage) << ','
+               << num(w.surfaceAhead) << ',' << num(w.sinkageBelowMet) << '\n';
+    }
   writeFileAtomic(dir, "rig_series.csv", series.str());
   writeFileAtomic(dir, "sweep.csv", table.str());
+  writeFileAtomic(dir, "sweep_wheels.csv", perWheel.str());
   nlohmann::json out = {{"scenario", "wheel_rig"},
                         {"sweep", list},
                         {"load", scene.rig.mass * scene.rig.gravity},
                         {"steady_from", scene.rigSteadyFrom},
-                        {"files", {{"series", "rig_series.csv"}, {"sweep", "sweep.csv"}}}};
+                        {"files", {{"series", "rig_series.csv"}, {"sweep", "sweep.csv"}, {"wheels", "sweep_wheels.csv"}}}};
   if (sweep.size() == 1) {  // a single case: its steady values at the top level
     out["sinkage"] = sweep[0].sinkage;
     out["drawbar_pull"] = sweep[0].drawbarPull;

@@ -199,6 +199,7 @@ void readRig(const JsonNode& n, SceneSpec& s) {
   }
   r.radius = n.positive("radius");
   s.wheelWidth = n.positive("width");
+  r.width = s.wheelWidth;
   r.speed = n.positive("speed");
   r.rampTime = n.positive("ramp_time", r.rampTime);
   r.zeta = n.number("zeta", r.zeta);
