@@ -26,78 +26,93 @@ double laneHeight(const Model& m, const World& w, double x, double yc, double ha
 
 }  // namespace
 
+RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m), w_(w), rig_(rig), dt_(dt) {
+  const std::size_t nw = rig.wheelOffsets.size();
+  if (nw == 0 || w.bodies.size() != nw) throw std::invalid_argument("rig: one body per wheel offset");
+  if (!(rig.mass > 0 && rig.gravity > 0 && rig.radius > 0 && rig.zeta >= 0 && dt > 0))
+    throw std::invalid_argument("rig: mass, gravity, radius and dt must be > 0, zeta >= 0");
+  omega_ = drivenWheelOmega(rig.radius, rig.speed, rig.slip);
+  z_.assign(nw, rig.startZ);
+  vz_.assign(nw, 0.0);
+  // Sinkage behind each slide's stiffness estimate: a running mean over the steps in contact,
+  // so that k (and the damping) do not jump when a wheel loses contact for a step (a jump
+  // correlated with the motion would bias the mean contact force away from the load).
+  zRef_.assign(nw, 1e-3);
+  for (std::size_t k = 0; k < nw; ++k) spin_.push_back(w.bodies[k].pose().orientation);
+}
+
+RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
+  const std::size_t nw = rig_.wheelOffsets.size();
+  const double dt = dt_;
+  const double share = rig_.mass * rig_.gravity / double(nw);  // load per wheel [N]
+  const double massShare = rig_.mass / double(nw);
+  const double zRefRate = std::min(1.0, dt / 0.1);             // 0.1 s running mean
+  const double t = w_.time + dt;
+  for (std::size_t k = 0; k < nw; ++k) {
+    // Pose at the end of the step, then the contact there.
+    Pose pose;
+    pose.position = Eigen::Vector3d(rig_.startX + rig_.speed * t + rig_.wheelOffsets[k].x(), rig_.wheelOffsets[k].y(), z_[k]);
+    spin_[k] = Eigen::Quaterniond(Eigen::AngleAxisd(omega_ * dt, Eigen::Vector3d::UnitY())) * spin_[k];
+    pose.orientation = spin_[k];
+    w_.bodies[k].setPose(pose);
+    w_.bodies[k].setTwist({Eigen::Vector3d(rig_.speed, 0, vz_[k]), Eigen::Vector3d(0, omega_, 0)});
+  }
+  scm::step(m_, w_, dt);
+  const double W = share * std::min(1.0, t / std::max(rig_.rampTime, 1e-12));
+  RigSample s;
+  s.time = w_.time;
+  s.x = rig_.startX + rig_.speed * t;
+  s.z = z_[0];
+  if (perWheel) perWheel->resize(nw);
+  double soilTorque = 0.0;
+  for (std::size_t k = 0; k < nw; ++k) {
+    const BodyContact& c = w_.contacts[k];
+    const double Fz = c.contact.total.force.z();
+    // Vertical slide: m z'' = Fz(z) - W(t) - c z', backward Euler on the contact force
+    // linearised with the stiffness estimate k (Fz grows by k per metre of sinkage) and on
+    // the damping: (m + dt c + dt^2 k) v' = m v + dt (Fz - W). Stable at any dt, also on
+    // stiff soils whose one-sided contact would otherwise chatter step to step.
+    if (c.maxSinkage > 0) zRef_[k] += zRefRate * (std::max(c.maxSinkage, 1e-3) - zRef_[k]);
+    const double stiffness = (m_.soil.n + 0.5) * std::max(W, 1e-9) / zRef_[k];
+    const double damping = 2.0 * rig_.zeta * std::sqrt(stiffness * massShare);
+    vz_[k] = (massShare * vz_[k] + dt * (Fz - W)) / (massShare + dt * damping + dt * dt * stiffness);
+    z_[k] += dt * vz_[k];
+    s.drawbarPull += c.contact.total.force.x();
+    s.torque -= c.contact.total.moment.y();
+    s.verticalForce += Fz;
+    s.sinkage = std::max(s.sinkage, c.maxSinkage);
+    soilTorque += c.contact.total.moment.y();
+    if (perWheel) {
+      const Eigen::Vector3d axle = w_.bodies[k].pose().position;
+      const double met = laneHeight(m_, w_, axle.x() + rig_.radius, axle.y(), 0.5 * rig_.width);
+      (*perWheel)[k] = {c.contact.total.force.x(), -c.contact.total.moment.y(), Fz, c.maxSinkage,
+                        -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x()), met,
+                        met - (axle.z() - rig_.radius)};
+    }
+  }
+  if (rig_.spin != RigSpin::Prescribed) {
+    // All wheels share one spin (one drive), balanced against the summed soil torque.
+    const double drive = rig_.spin == RigSpin::Torque ? rig_.driveTorque : 0.0;
+    const double D = double(nw) * rig_.radius * rig_.radius * w_.bodies[0].mu() * std::max(W, 1e-9) / w_.bodies[0].vEps();
+    omega_ += (drive + soilTorque) / (double(nw) * rig_.inertia / dt + D);
+  }
+  s.slip = omega_ > 0 ? 1.0 - rig_.speed / (omega_ * rig_.radius) : -1.0;
+  return s;
+}
+
 std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, double dt, int steps,
                               const std::function<void(std::size_t, std::size_t)>& progress,
                               std::vector<std::vector<RigWheelSample>>* perWheel) {
-  const std::size_t nw = rig.wheelOffsets.size();
-  if (nw == 0 || w.bodies.size() != nw) throw std::invalid_argument("rig: one body per wheel offset");
-  if (!(rig.mass > 0 && rig.gravity > 0 && rig.radius > 0 && rig.zeta >= 0))
-    throw std::invalid_argument("rig: mass, gravity and radius must be > 0, zeta >= 0");
-  double omega = drivenWheelOmega(rig.radius, rig.speed, rig.slip);
-  const double share = rig.mass * rig.gravity / double(nw);  // load per wheel [N]
-  const double massShare = rig.mass / double(nw);
+  RigRun run(m, w, rig, dt);
   std::vector<RigSample> out;
-  out.reserve(std::size_t(steps));
-  if (perWheel) perWheel->assign(nw, {});
-  std::vector<double> z(nw, rig.startZ), vz(nw, 0.0);
-  // Sinkage behind each slide's stiffness estimate: a running mean over the steps in contact,
-  // so that k (and the damping) do not jump when a wheel loses contact for a step.
-  std::vector<double> zRef(nw, 1e-3);
-  const double zRefRate = std::min(1.0, dt / 0.1);
-  std::vector<Eigen::Quaterniond> spin(nw);
-  for (std::size_t k = 0; k < nw; ++k) spin[k] = w.bodies[k].pose().orientation;
-  for (int step_ = 0; step_ < steps; ++step_) {
-    const double t = w.time + dt;
-    for (std::size_t k = 0; k < nw; ++k) {
-      // Pose at the end of the step, then the contact there.
-      Pose pose;
-      pose.position = Eigen::Vector3d(rig.startX + rig.speed * t + rig.wheelOffsets[k].x(), rig.wheelOffsets[k].y(), z[k]);
-      spin[k] = Eigen::Quaterniond(Eigen::AngleAxisd(omega * dt, Eigen::Vector3d::UnitY())) * spin[k];
-      pose.orientation = spin[k];
-      w.bodies[k].setPose(pose);
-      w.bodies[k].setTwist({Eigen::Vector3d(rig.speed, 0, vz[k]), Eigen::Vector3d(0, omega, 0)});
-    }
-    step(m, w, dt);
-    const double W = share * std::min(1.0, t / std::max(rig.rampTime, 1e-12));
-    RigSample s;
-    s.time = w.time;
-    s.x = rig.startX + rig.speed * t;
-    double soilTorque = 0.0;
-    for (std::size_t k = 0; k < nw; ++k) {
-      const BodyContact& c = w.contacts[k];
-      const double Fz = c.contact.total.force.z();
-      // Vertical slide: m z'' = Fz(z) - W(t) - c z', backward Euler on the contact force
-      // linearised with the stiffness estimate k (Fz grows by k per metre of sinkage) and on
-      // the damping: (m + dt c + dt^2 k) v' = m v + dt (Fz - W). Stable at any dt, also on
-      // stiff soils whose one-sided contact would otherwise chatter step to step.
-      if (c.maxSinkage > 0) zRef[k] += zRefRate * (std::max(c.maxSinkage, 1e-3) - zRef[k]);
-      const double stiffness = (m.soil.n + 0.5) * std::max(W, 1e-9) / zRef[k];
-      const double damping = 2.0 * rig.zeta * std::sqrt(stiffness * massShare);
-      vz[k] = (massShare * vz[k] + dt * (Fz - W)) / (massShare + dt * damping + dt * dt * stiffness);
-      if (k == 0) s.z = z[0];
-      z[k] += dt * vz[k];
-      s.drawbarPull += c.contact.total.force.x();
-      s.torque -= c.contact.total.moment.y();
-      s.verticalForce += Fz;
-      s.sinkage = std::max(s.sinkage, c.maxSinkage);
-      soilTorque += c.contact.total.moment.y();
-      if (perWheel) {
-        const Eigen::Vector3d axle = w.bodies[k].pose().position;
-        const double met = laneHeight(m, w, axle.x() + rig.radius, axle.y(), 0.5 * rig.width);
-        (*perWheel)[k].push_back({c.contact.total.force.x(), -c.contact.total.moment.y(), Fz, c.maxSinkage,
-                                  -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x()), met,
-                                  met - (axle.z() - rig.radius)});
-      }
-    }
-    if (rig.spin != RigSpin::Prescribed) {
-      // All wheels share one spin (one drive), balanced against the summed soil torque.
-      const double drive = rig.spin == RigSpin::Torque ? rig.driveTorque : 0.0;
-      const double D = double(nw) * rig.radius * rig.radius * w.bodies[0].mu() * std::max(W, 1e-9) / w.bodies[0].vEps();
-      omega += (drive + soilTorque) / (double(nw) * rig.inertia / dt + D);
-    }
-    s.slip = omega > 0 ? 1.0 - rig.speed / (omega * rig.radius) : -1.0;
-    out.push_back(s);
-    if (progress) progress(std::size_t(step_ + 1), std::size_t(steps));
+  out.reserve(std::size_t(std::max(steps, 0)));
+  if (perWheel) perWheel->assign(rig.wheelOffsets.size(), {});
+  std::vector<RigWheelSample> wheels;
+  for (int i = 0; i < steps; ++i) {
+    out.push_back(run.step(perWheel ? &wheels : nullptr));
+    if (perWheel)
+      for (std::size_t k = 0; k < wheels.size(); ++k) (*perWheel)[k].push_back(wheels[k]);
+    if (progress) progress(std::size_t(i + 1), std::size_t(steps));
   }
   return out;
 }

@@ -57,14 +57,35 @@ struct RigWheelSample {
   double surfaceAhead = 0.0, sinkageBelowMet = 0.0;
 };
 
+// The rig's own state between steps: each slide's height, speed and stiffness sinkage, each
+// wheel's orientation and the common spin. The world (terrain, bodies) is stepped through it.
+//
 // A free or torque-driven wheel's spin is stiff under regularised friction (spec §5:
 // damping ~ r^2 mu W / v_eps against an inertia of ~0.02 kg m^2), so it is updated
 // implicitly: omega += (T_drive + M_soil) / (I/dt + D) with D = r^2 mu W / v_eps, an
 // upper bound of the soil's torque slope, which makes the update stable at any dt.
-// Runs the rig for `steps` steps; world.bodies[k] is the wheel at rig.wheelOffsets[k] (axle
-// at its reference point). A sample sums the wheels' pull and torque (a rover's drawbar pull
-// is the tether force), adds their vertical forces and takes the largest sinkage; perWheel,
-// if given, receives every wheel's own values per step.
+// world.bodies[k] is the wheel at rig.wheelOffsets[k] (axle at its reference point). A sample
+// sums the wheels' pull and torque (a rover's drawbar pull is the tether force), adds their
+// vertical forces and takes the largest sinkage; perWheel, if given, receives every wheel's
+// own values (resized to the wheel count).
+class RigRun {
+ public:
+  RigRun(const Model& m, World& w, const RigSpec& rig, double dt);
+  RigSample step(std::vector<RigWheelSample>* perWheel = nullptr);
+  double omega() const { return omega_; }  // [rad/s]
+
+ private:
+  const Model& m_;
+  World& w_;
+  RigSpec rig_;
+  double dt_;
+  double omega_;
+  std::vector<double> z_, vz_, zRef_;  // [m], [m/s], [m]
+  std::vector<Eigen::Quaterniond> spin_;
+};
+
+// Runs the rig for `steps` steps (a RigRun from the world's current state); perWheel, if
+// given, receives every wheel's values per step.
 std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, double dt, int steps,
                               const std::function<void(std::size_t, std::size_t)>& progress = {},
                               std::vector<std::vector<RigWheelSample>>* perWheel = nullptr);
