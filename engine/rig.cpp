@@ -68,14 +68,18 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   for (std::size_t k = 0; k < nw; ++k) {
     const BodyContact& c = w_.contacts[k];
     const double Fz = c.contact.total.force.z();
-    // Vertical slide: m z'' = Fz(z) - W(t) - c z', backward Euler on the contact force
-    // linearised with the stiffness estimate k (Fz grows by k per metre of sinkage) and on
-    // the damping: (m + dt c + dt^2 k) v' = m v + dt (Fz - W). Stable at any dt, also on
-    // stiff soils whose one-sided contact would otherwise chatter step to step.
+    // Vertical slide: m z'' = Fz(z) - W(t) - c z', backward Euler on the damping and on the
+    // contact force linearised with the tangent stiffness f k (Fz grows by f k per metre of
+    // sinkage): (m + dt c + dt^2 f k) v' = m v + dt (Fz - W). Stable at any dt, also on stiff
+    // soils whose one-sided contact would otherwise chatter step to step. k = (n + 1/2) W / z
+    // sets the damping (zeta); going down, the contact is stiffer than k (a descending wheel
+    // re-loads the nodes just behind its lowest point at full pressure), hence f > 1. The
+    // steady state (Fz = W) does not depend on f, only the path to it.
     if (c.maxSinkage > 0) zRef_[k] += zRefRate * (std::max(c.maxSinkage, 1e-3) - zRef_[k]);
     const double stiffness = (m_.soil.n + 0.5) * std::max(W, 1e-9) / zRef_[k];
     const double damping = 2.0 * rig_.zeta * std::sqrt(stiffness * massShare);
-    vz_[k] = (massShare * vz_[k] + dt * (Fz - W)) / (massShare + dt * damping + dt * dt * stiffness);
+    const double tangent = rig_.stiffnessFactor * stiffness;
+    vz_[k] = (massShare * vz_[k] + dt * (Fz - W)) / (massShare + dt * damping + dt * dt * tangent);
     z_[k] += dt * vz_[k];
     s.drawbarPull += c.contact.total.force.x();
     s.torque -= c.contact.total.moment.y();

@@ -29,6 +29,9 @@ struct RigSpec {
   double slip = 0.0;          // s = 1 - v / (omega r), in [-1, 1)
   double rampTime = 0.5;      // load ramp [s]
   double zeta = 1.0;          // damping ratio of the vertical motion
+  // Tangent stiffness of the implicit vertical update as a multiple of (n + 1/2) W / z [-],
+  // >= 1: with 1 a wheel chatters by micrometres and re-loads its rear arc (docs/model.md).
+  double stiffnessFactor = 4.0;
   double startX = 0.0;        // axle x at t = 0 [m]
   double startZ = 0.15;       // axle height at t = 0 [m] (wheel touching the surface)
   // Wheels on the carriage (a tethered rover: several), axle positions (x, y) relative to

@@ -7,6 +7,7 @@
 
 #include "engine/mesh_generators.hpp"
 #include "engine/rig.hpp"
+#include "engine/step.hpp"
 
 namespace {
 
@@ -173,4 +174,48 @@ TEST(Rig, TowedWheelFindsItsSpinAndNeedsPulling) {
       EXPECT_LT(std::abs(slip), 0.1);
     }
   }
+}
+
+TEST(Rig, WheelPressedWithoutRollingSinksLessThanARollingOne) {
+  // A wheel only pressed down (quasi-static, no rolling) has two-sided contact: front and
+  // rear arcs both carry load, so it needs less sinkage than the rolling wheel, whose rear
+  // arc meets soil it has already pressed (spec §8). Its reference is Bekker's law on both
+  // arcs: each carries W/2. Bekker's assumptions as above; lowered 0.02 mm per step.
+  const double W = 100, r = 0.15, b = 0.1, d = 0.005;
+  scm::Model m;
+  m.soil = drySand();
+  m.grid.spacing = d;
+  m.grid.nx = 121;
+  m.grid.ny = 81;
+  m.grid.x0 = -0.3;
+  m.grid.y0 = -0.2;
+  m.options.centrality = scm::kernels::Centrality::Uniform;
+  m.options.contact.friction = false;
+  m.options.contact.bulldozing = false;
+  m.options.soil.deposition = false;
+  m.options.soil.erosion = false;
+  scm::World w;
+  w.addBody(scm::Body("wheel", scm::makeWheel(r, b, 720, 20), std::tan(m.soil.phi), 0.005));
+  const double dz = 2e-5, dt = 0.01;
+  double pressed = -1, before = 0, fzBefore = 0;
+  for (int k = 1; k <= 2000 && pressed < 0; ++k) {
+    scm::Pose p;
+    p.position = Eigen::Vector3d(0.0013, 0.0007, r - k * dz);  // off the nodes, as the bevameter
+    w.bodies[0].setPose(p);
+    w.bodies[0].setTwist({Eigen::Vector3d(0, 0, -dz / dt), Eigen::Vector3d::Zero()});
+    scm::step(m, w, dt);
+    const double fz = w.contacts[0].contact.total.force.z(), z = k * dz;
+    if (fz >= W) pressed = before + (z - before) * (W - fzBefore) / (fz - fzBefore);
+    before = z;
+    fzBefore = fz;
+  }
+  const double twoSided = bekkerExactSinkage(drySand(), W / 2, r, b);
+  const double rolling = rollSlowly(d, 0.01, true).sinkage;
+  std::printf("pressed without rolling: %.3f mm (two-sided Bekker %.3f mm, %+.2f %%); rolling %.3f mm; "
+              "one-sided Bekker %.3f mm\n",
+              1e3 * pressed, 1e3 * twoSided, 100 * (pressed / twoSided - 1), 1e3 * rolling,
+              1e3 * bekkerExactSinkage(drySand(), W, r, b));
+  ASSERT_GT(pressed, 0);
+  EXPECT_LT(pressed, 0.8 * rolling);
+  EXPECT_NEAR(pressed / twoSided, 1.0, 0.03);
 }

@@ -88,6 +88,21 @@ cat >"$work/method.json" <<JSON
 JSON
 expect unknown_footprint "$work/method.json" "'options.footprint'" "pixels"
 
+rig_scene() {  # rig_scene FILE RIG_EXTRA_JSON
+  cat >"$1" <<JSON
+{"scenario": "wheel_rig", "soil": $soil, "terrain": {"spacing": 0.01, "size": [1, 0.4], "origin": [-0.3, -0.2]},
+ "dt": 0.01, "duration": 0.05,
+ "rig": {"mass": 10, "radius": 0.15, "width": 0.1, "speed": 0.1, $2},
+ "bodies": [{"name": "wheel", "mesh": {"type": "wheel", "radius": 0.15, "width": 0.1}, "position": [0, 0, 0.15]}]}
+JSON
+}
+rig_scene "$work/rig_slip.json" '"slips": [0.1, 1.5]'
+expect rig_slip_out_of_range "$work/rig_slip.json" "'rig.slips[1]'" "1.5"
+rig_scene "$work/rig_stiffness.json" '"stiffness_factor": 0.5'
+expect rig_stiffness_factor "$work/rig_stiffness.json" "'rig.stiffness_factor'" "0.5"
+rig_scene "$work/rig_wheels.json" '"wheels": [[0.1, 0.0], [0.2]]'
+expect rig_bad_wheel_offset "$work/rig_wheels.json" "'rig.wheels[1]" 
+
 msg=$("$scm" run "$work/method.json" --out "$work/out_threads" --threads 0 2>&1); rc=$?
 if [ "$rc" -ne 0 ]; then echo "ok   threads_zero (exit $rc)"; passed=$((passed+1)); else echo "FAIL threads_zero"; fail=$((fail+1)); fi
 
