@@ -17,7 +17,8 @@ namespace {
 void BM_RigStep(benchmark::State& state) {
   auto limit = threadLimit(state.range(1));
   const double d = metres(state.range(0));
-  Model m = flatModel(d, 0.6, kernels::FootprintMethod::Subcell);
+  const double reach = 4.0;  // [m] room to roll for ~6000 steps
+  Model m = flatModel(d, reach, kernels::FootprintMethod::Subcell);
   m.soil.n = 1.1;
   m.soil.kc = 990;
   m.soil.kphi = 1528430;
@@ -33,11 +34,17 @@ void BM_RigStep(benchmark::State& state) {
   rig.mass = 100 / 9.81;
   rig.speed = 0.1;
   rig.slip = 0.2;
-  rig.startX = -0.5;
+  rig.startX = -reach + 0.3;
   RigRun run(m, w, rig, 0.01);
   RigSample last;
   for (int i = 0; i < 150; ++i) last = run.step();  // 1.5 s: load ramped in, rolling
-  for (auto _ : state) last = run.step();
+  for (auto _ : state) {
+    last = run.step();
+    if (last.x > reach - 0.3) {
+      state.SkipWithError("the wheel reached the end of the terrain");
+      break;
+    }
+  }
   state.counters["steps/s"] = rate(state, 1.0);
   state.counters["sinkage_mm"] = 1e3 * last.sinkage;
 }
@@ -50,7 +57,8 @@ void BM_RoverStep(benchmark::State& state) {
   auto limit = threadLimit(state.range(1));
   const double d = metres(state.range(0));
   const double dt = 0.01;
-  Model m = flatModel(d, 1.2, kernels::FootprintMethod::Subcell);
+  const double reach = 4.0;  // [m] room to roll for ~6000 steps
+  Model m = flatModel(d, reach, kernels::FootprintMethod::Subcell);
   m.soil.name = "DLR-D";
   m.soil.n = 1.8;
   m.soil.kc = -667500.0;
@@ -67,7 +75,7 @@ void BM_RoverStep(benchmark::State& state) {
   rig.width = 0.12;
   rig.speed = 0.1;
   rig.slip = 0.5;
-  rig.startX = -0.9;
+  rig.startX = -reach + 0.7;
   rig.startZ = rig.radius;
   rig.wheelOffsets = {{0.35, -0.3}, {0.0, -0.3}, {-0.35, -0.3}, {0.35, 0.3}, {0.0, 0.3}, {-0.35, 0.3}};
   World w;
@@ -77,7 +85,13 @@ void BM_RoverStep(benchmark::State& state) {
   RigSample last;
   // 4 s: load ramped in, 0.4 m travelled, so the middle wheels run in the front wheels' ruts.
   for (int i = 0; i < 400; ++i) last = run.step();
-  for (auto _ : state) last = run.step();
+  for (auto _ : state) {
+    last = run.step();
+    if (last.x + 0.35 > reach - 0.3) {
+      state.SkipWithError("the rover reached the end of the terrain");
+      break;
+    }
+  }
   state.counters["steps/s"] = rate(state, 1.0);
   state.counters["real_time_factor"] = rate(state, dt);
   state.counters["pull_N"] = last.drawbarPull;

@@ -19,21 +19,36 @@ struct WongReece {
   double sinkage, pull, torque;
 };
 
+// How the reference is set up: Wong-Reece's own (c1 0.4, c2 0.15, j along the rim), or with
+// SCM's choices swapped in one at a time to attribute the differences (reported, not asserted):
+// c1 = c2 = 0 puts the stress peak at the bottom (Bekker on the front arc, as SCM), and
+// groundJ integrates j over a ground-fixed soil element as SCM does per node.
+struct Variant {
+  double c1 = 0.4, c2 = 0.15;
+  bool groundJ = false;
+};
+
 // theta_m = (c1 + c2 s) theta_f, theta_r = 0; sigma from Bekker on the front and mirrored
-// behind theta_m; tau = (c + sigma tan phi)(1 - exp(-j/K)) with
-// j(theta) = r [(theta_f - theta) - (1 - s)(sin theta_f - sin theta)].
-WongReece wongReece(const Sand& s, double W, double r, double b, double slip) {
+// behind theta_m; tau = (c + sigma tan phi)(1 - exp(-j/K)). The slip velocity of the rim
+// against the soil is r omega - v cos theta. Wong-Reece follow the rim (dt = dtheta / omega):
+// j(theta) = r [(theta_f - theta) - (1 - s)(sin theta_f - sin theta)]. A ground-fixed element
+// passes under the wheel at the carriage speed (dt = r cos theta dtheta / v), so
+// j(theta) = r [(sin theta_f - sin theta) / (1 - s) - (theta_f - theta) / 2
+//              - (sin 2 theta_f - sin 2 theta) / 4], about 1 / (1 - s) times the former.
+WongReece wongReece(const Sand& s, double W, double r, double b, double slip, const Variant& v = {}) {
   const double Kb = s.kc / b + s.kphi;
   auto integrals = [&](double tf, double& fz, double& fx, double& T) {
-    const double tm = (0.4 + 0.15 * slip) * tf;
+    const double tm = (v.c1 + v.c2 * slip) * tf;
     const int n = 2000;
     fz = fx = T = 0;
     for (int k = 0; k < n; ++k) {
       const double th = (k + 0.5) * tf / n, dth = tf / n;
-      const double arg = th >= tm ? std::cos(th) - std::cos(tf)
+      const double arg = th >= tm || tm <= 0 ? std::cos(th) - std::cos(tf)
                                   : std::cos(tf - th / tm * (tf - tm)) - std::cos(tf);
       const double sigma = Kb * std::pow(r, s.n) * std::pow(std::max(arg, 0.0), s.n);
-      const double j = r * ((tf - th) - (1 - slip) * (std::sin(tf) - std::sin(th)));
+      const double j = v.groundJ ? r * ((std::sin(tf) - std::sin(th)) / (1 - slip) - 0.5 * (tf - th) -
+                                        0.25 * (std::sin(2 * tf) - std::sin(2 * th)))
+                                 : r * ((tf - th) - (1 - slip) * (std::sin(tf) - std::sin(th)));
       const double tau = (s.c + sigma * std::tan(s.phi)) * (1 - std::exp(-std::max(j, 0.0) / s.K));
       fz += r * b * (sigma * std::cos(th) + tau * std::sin(th)) * dth;
       fx += r * b * (tau * std::cos(th) - sigma * std::sin(th)) * dth;
@@ -80,6 +95,14 @@ TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
     wr.push_back(wongReece(sand, 100, 0.15, 0.1, slips[k]));
     std::printf("| %.2f | %.2f | %.2f | %.3f | %.3f | %.2f | %.2f |\n", slips[k], sweep[k].drawbarPull, wr[k].pull,
                 sweep[k].torque, wr[k].torque, 1e3 * sweep[k].sinkage, 1e3 * wr[k].sinkage);
+  }
+  // Attribution: W-R with the stress peak at the bottom, then also with ground-fixed j.
+  std::printf("| slip | W-R theta_m = 0: pull [N] / torque [N m] / sinkage [mm] | ... and ground-fixed j |\n");
+  for (double s : slips) {
+    const WongReece a = wongReece(sand, 100, 0.15, 0.1, s, {0.0, 0.0, false});
+    const WongReece b = wongReece(sand, 100, 0.15, 0.1, s, {0.0, 0.0, true});
+    std::printf("| %.2f | %.2f / %.3f / %.2f | %.2f / %.3f / %.2f |\n", s, a.pull, a.torque, 1e3 * a.sinkage, b.pull,
+                b.torque, 1e3 * b.sinkage);
   }
   for (std::size_t k = 1; k < slips.size(); ++k) {
     // Both rise with slip (monotonic, to 1 % of the range)...
