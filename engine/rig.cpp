@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "engine/motion.hpp"
@@ -38,7 +39,13 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
   // so that k (and the damping) do not jump when a wheel loses contact for a step (a jump
   // correlated with the motion would bias the mean contact force away from the load).
   zRef_.assign(nw, 1e-3);
-  for (std::size_t k = 0; k < nw; ++k) spin_.push_back(w.bodies[k].pose().orientation);
+  if (!rig.wheelPhases.empty() && rig.wheelPhases.size() != nw)
+    throw std::invalid_argument("rig: one phase per wheel offset");
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));  // 137.5 deg
+  for (std::size_t k = 0; k < nw; ++k) {
+    const double phase = rig.wheelPhases.empty() ? golden * double(k) : rig.wheelPhases[k];
+    spin_.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitY())) * w.bodies[k].pose().orientation);
+  }
 }
 
 RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {

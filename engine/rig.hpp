@@ -38,6 +38,9 @@ struct RigSpec {
   // the carriage reference [m]. Each rides on its own vertical slide carrying an equal share
   // of the load: an ideal load-equalising suspension (every wheel carries W / count).
   std::vector<Eigen::Vector2d> wheelOffsets{Eigen::Vector2d::Zero()};
+  // Each wheel's initial turn about its axle [rad]; empty: wheel k turned by k times the golden
+  // angle (137.5 deg), so that grousers of wheels spinning at one omega do not strike in step.
+  std::vector<double> wheelPhases;
 };
 
 struct RigSample {

@@ -222,6 +222,11 @@ void readRig(const JsonNode& n, SceneSpec& s) {
       r.wheelOffsets.emplace_back(xy[0], xy[1]);
     }
   }
+  if (n.has("phases")) {  // per wheel initial turn about the axle [deg]
+    const auto phases = n.numbers("phases", r.wheelOffsets.size(), r.wheelOffsets.size());
+    r.wheelPhases.clear();
+    for (double deg : phases) r.wheelPhases.push_back(deg * std::numbers::pi / 180.0);
+  }
   const std::string spin = n.choice("spin", {"prescribed", "towed", "torque"}, "prescribed");
   r.spin = spin == "prescribed" ? RigSpin::Prescribed : spin == "towed" ? RigSpin::Towed : RigSpin::Torque;
   if (r.spin == RigSpin::Torque) r.driveTorque = n.number("torque");
