@@ -103,7 +103,9 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   }
   if (rig_.spin != RigSpin::Prescribed) {
     // All wheels share one spin (one drive), balanced against the summed soil torque.
-    const double drive = rig_.spin == RigSpin::Torque ? rig_.driveTorque : 0.0;
+    // The drive torque is ramped in with the load: applied at once to a wheel that does not yet
+    // carry its load, it would spin the wheel up to a large slip first.
+    const double drive = rig_.spin == RigSpin::Torque ? rig_.driveTorque * W / share : 0.0;
     const double D = double(nw) * rig_.radius * rig_.radius * w_.bodies[0].mu() * std::max(W, 1e-9) / w_.bodies[0].vEps();
     omega_ += (drive + soilTorque) / (double(nw) * rig_.inertia / dt + D);
   }

@@ -246,14 +246,14 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
 
 nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep) {
   std::ostringstream series, table;
-  series << "slip,time_s,x_m,z_m,drawbar_pull_N,torque_Nm,vertical_force_N,sinkage_m\n";
+  series << "slip,time_s,x_m,z_m,drawbar_pull_N,torque_Nm,vertical_force_N,sinkage_m,wheel_slip\n";
   table << "slip,drawbar_pull_N,drawbar_pull_min_N,drawbar_pull_max_N,torque_Nm,torque_min_Nm,torque_max_Nm,"
            "sinkage_m,sinkage_min_m,sinkage_max_m,vertical_force_N\n";
   nlohmann::json list = nlohmann::json::array();
   for (const SweepPoint& p : sweep) {
     for (const RigSample& s : p.series)
       series << num(p.slip) << ',' << num(s.time) << ',' << num(s.x) << ',' << num(s.z) << ',' << num(s.drawbarPull)
-             << ',' << num(s.torque) << ',' << num(s.verticalForce) << ',' << num(s.sinkage) << '\n';
+             << ',' << num(s.torque) << ',' << num(s.verticalForce) << ',' << num(s.sinkage) << ',' << num(s.slip) << '\n';
     table << num(p.slip) << ',' << num(p.drawbarPull) << ',' << num(p.drawbarPullMin) << ',' << num(p.drawbarPullMax)
           << ',' << num(p.torque) << ',' << num(p.torqueMin) << ',' << num(p.torqueMax) << ',' << num(p.sinkage) << ','
           << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';

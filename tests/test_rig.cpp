@@ -2,6 +2,7 @@
 // stability of the carriage integration across time steps.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -218,4 +219,48 @@ TEST(Rig, WheelPressedWithoutRollingSinksLessThanARollingOne) {
   ASSERT_GT(pressed, 0);
   EXPECT_LT(pressed, 0.8 * rolling);
   EXPECT_NEAR(pressed / twoSided, 1.0, 0.03);
+}
+
+TEST(Rig, TorqueDrivenWheelFindsTheSlipOfItsTorque) {
+  // Driven at the torque a wheel needs at slip 0.2, a free spin settles at that slip and pull.
+  scm::Model m;
+  m.soil = drySand();
+  m.soil.shearK = 0.025;
+  m.grid.spacing = 0.005;
+  m.grid.nx = 441;  // 2.2 m: room for 14 s at 0.1 m/s
+  m.grid.ny = 81;
+  m.grid.x0 = -0.3;
+  m.grid.y0 = -0.2;
+  m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
+  scm::RigSpec rig;
+  rig.mass = 100 / 9.81;
+  rig.speed = 0.1;
+  rig.startX = -0.1;
+  auto steady = [&](const scm::RigSpec& r) {
+    scm::World w;
+    w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+    double pull = 0, torque = 0, slip = 0, count = 0;
+    // A torque-driven wheel's slip oscillates slowly about its mean (the shear answers a change
+    // of slip only once the soil has passed under the contact), so a long window.
+    for (const auto& s : scm::runRig(m, w, r, 0.01, 1400))
+      if (s.time >= 4.0) {
+        pull += s.drawbarPull;
+        torque += s.torque;
+        slip += s.slip;
+        ++count;
+      }
+    return std::array<double, 3>{pull / count, torque / count, slip / count};
+  };
+  rig.slip = 0.2;
+  const auto prescribed = steady(rig);
+  rig.slip = 0.0;  // the spin starts rolling freely
+  rig.spin = scm::RigSpin::Torque;
+  rig.driveTorque = prescribed[1];
+  const auto driven = steady(rig);
+  std::printf("prescribed slip 0.2: pull %.2f N, torque %.3f N m; driven at that torque: slip %.4f, pull %.2f N, "
+              "torque %.3f N m\n",
+              prescribed[0], prescribed[1], driven[2], driven[0], driven[1]);
+  EXPECT_NEAR(driven[2], 0.2, 0.03);
+  EXPECT_NEAR(driven[1], prescribed[1], 0.02 * prescribed[1]);  // the soil balances the drive
+  EXPECT_NEAR(driven[0], prescribed[0], 0.1 * prescribed[0]);
 }
