@@ -7,6 +7,17 @@ set -eu
 scm="$1"; src="$2"; work="$3/wheel_rig_contract"
 rm -rf "$work"
 "$scm" run "$src/datasets/scenes/wheel-sinkage-dry-sand.json" --out "$work/sinkage" --no-plot >/dev/null
+# The same wheel under the Moon's and Mars's gravity (a copy of the scene, soil path made absolute).
+for g in moon mars; do
+  python3 - "$src/datasets/scenes/wheel-sinkage-dry-sand.json" "$work/$g.json" "$g" <<'PY'
+import json, os, sys
+s = json.load(open(sys.argv[1]))
+s["soil"] = os.path.join(os.path.dirname(os.path.abspath(sys.argv[1])), s["soil"])
+s["rig"]["gravity"] = sys.argv[3]
+json.dump(s, open(sys.argv[2], "w"))
+PY
+  "$scm" run "$work/$g.json" --out "$work/$g" --no-plot >/dev/null
+done
 "$scm" run "$src/datasets/scenes/wheel-slip-sweep.json" --out "$work/sweep" --no-plot --threads 2 >/dev/null
 "$scm" run "$src/datasets/scenes/wheel-slip-sweep.json" --out "$work/sweep1" --no-plot --threads 1 >/dev/null
 cmp "$work/sweep/sweep.csv" "$work/sweep1/sweep.csv"
@@ -17,6 +28,11 @@ s = json.load(open(f"{w}/sinkage/summary.json"))
 err = s["sinkage"] / s["bekker_exact"] - 1
 assert abs(err) < 0.03, (s["sinkage"], s["bekker_exact"])
 print(f"sinkage {1e3 * s['sinkage']:.3f} mm against Bekker {1e3 * s['bekker_exact']:.3f} mm ({100 * err:+.2f} %)")
+for g, accel in (("moon", 1.62), ("mars", 3.71)):
+    o = json.load(open(f"{w}/{g}/summary.json"))
+    assert abs(o["load"] / s["load"] - accel / 9.81) < 1e-9, (g, o["load"], s["load"])
+    assert o["sinkage"] < s["sinkage"] and o["bekker_exact"] < s["bekker_exact"], (g, o["sinkage"], s["sinkage"])
+    print(f"{g}: load {o['load']:.2f} N, sinkage {1e3 * o['sinkage']:.3f} mm (Bekker {1e3 * o['bekker_exact']:.3f} mm)")
 sw = json.load(open(f"{w}/sweep/summary.json"))["sweep"]
 slips = [p["slip"] for p in sw]
 assert slips == sorted(slips), slips
