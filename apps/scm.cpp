@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -99,12 +100,21 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     bar.finish();
     summary = scm::io::writeRigOutputs(out, scene, sweep);
     summary["terrains"] = terrains;
-    const double W = scene.rig.mass * scene.rig.gravity;
+    const double W = scene.rig.mass * scene.rig.gravity;  // [N]
     const double perWheel = W / double(scene.rig.wheelOffsets.size());
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
-    std::printf("%-8s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]");
+    std::printf("%-8s %12s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]", "drift [N]");
     for (const auto& p : sweep)
-      std::printf("%-8.3f %12.3f %12.4f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage);
+      std::printf("%-8.3f %12.3f %12.4f %12.3f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage,
+                  p.drawbarPullDrift);
+    // Not steady: the pull's two half-window means differ by more than 5 % (of the pull, or of
+    // 5 % of the load where the pull is near zero).
+    for (const auto& p : sweep)
+      if (std::abs(p.drawbarPullDrift) > 0.05 * std::max(std::abs(p.drawbarPull), 0.05 * W))
+        std::fprintf(stderr,
+                     "scm: warning: slip %.3f: the drawbar pull drifts by %.3g N across the steady window (from "
+                     "%g s); lengthen 'duration' or move 'rig.steady_from'\n",
+                     p.slip, p.drawbarPullDrift, scene.rigSteadyFrom);
     std::printf("Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm\n", perWheel,
                 1e3 * summary["bekker_exact"].get<double>());
     if (plot && sweep.size() > 1) {

@@ -72,6 +72,15 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
       p.sinkageMin = std::min(p.sinkageMin, s.sinkage);
       p.sinkageMax = std::max(p.sinkageMax, s.sinkage);
     }
+    // Steadiness: the second half of the window against the first.
+    double half[2] = {0, 0}, halfCount[2] = {0, 0}, seen = 0;
+    for (const RigSample& s : p.series) {
+      if (s.time < steadyFrom) continue;
+      const int h = seen++ < 0.5 * n ? 0 : 1;
+      half[h] += s.drawbarPull;
+      halfCount[h] += 1;
+    }
+    if (halfCount[0] > 0 && halfCount[1] > 0) p.drawbarPullDrift = half[1] / halfCount[1] - half[0] / halfCount[0];
     if (n > 0) {
       p.drawbarPull /= n;
       p.torque /= n;

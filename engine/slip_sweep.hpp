@@ -16,6 +16,9 @@ struct SweepPoint {
   double torque = 0.0, torqueMin = 0.0, torqueMax = 0.0;                 // [N m]
   double sinkage = 0.0, sinkageMin = 0.0, sinkageMax = 0.0;              // [m]
   double verticalForce = 0.0;                                             // [N]
+  // Mean pull over the second half of the steady window minus that over the first [N]: near
+  // zero when the window is steady.
+  double drawbarPullDrift = 0.0;
   std::vector<RigSample> series;
   std::vector<RigWheelSample> wheels;  // per wheel: means over the steady window
 };

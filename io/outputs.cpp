@@ -275,7 +275,8 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
                     {"sinkage", p.sinkage},
                     {"sinkage_min", p.sinkageMin},
                     {"sinkage_max", p.sinkageMax},
-                    {"vertical_force", p.verticalForce}});
+                    {"vertical_force", p.verticalForce},
+                    {"drawbar_pull_drift", p.drawbarPullDrift}});
   }
   // Per wheel (a rover: which wheel meets which rut): steady means per slip.
   std::ostringstream perWheel;

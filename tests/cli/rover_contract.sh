@@ -33,6 +33,8 @@ assert slips == sorted(slips) and slips[0] == 0.0 and slips[-1] >= 0.9, slips
 for p in sw:
     assert {"slip", "drawbar_pull", "drawbar_pull_min", "drawbar_pull_max", "torque", "sinkage"} <= set(p), p
     assert p["drawbar_pull_min"] <= p["drawbar_pull"] <= p["drawbar_pull_max"], p
+    # steady: the two halves of the steady window agree to 2 % (of the pull, or of 5 % of the load)
+    assert abs(p["drawbar_pull_drift"]) < 0.02 * max(abs(p["drawbar_pull"]), 0.05 * s["load"]), p
 pull = [p["drawbar_pull"] for p in sw]
 torque = [p["torque"] for p in sw]
 assert pull[0] < 0 < pull[-1], pull
