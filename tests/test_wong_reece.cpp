@@ -96,13 +96,24 @@ TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
     std::printf("| %.2f | %.2f | %.2f | %.3f | %.3f | %.2f | %.2f |\n", slips[k], sweep[k].drawbarPull, wr[k].pull,
                 sweep[k].torque, wr[k].torque, 1e3 * sweep[k].sinkage, 1e3 * wr[k].sinkage);
   }
-  // Attribution: W-R with the stress peak at the bottom, then also with ground-fixed j.
-  std::printf("| slip | W-R theta_m = 0: pull [N] / torque [N m] / sinkage [mm] | ... and ground-fixed j |\n");
-  for (double s : slips) {
+  // Attribution: W-R with the stress peak at the bottom, then also with ground-fixed j; and
+  // scm without deposition (no bulldozed soil ahead of the wheel, in which j would grow early).
+  scm::Model bare = m;
+  bare.options.soil.deposition = false;
+  bare.options.soil.erosion = false;
+  const auto noDeposit = scm::runSlipSweep(bare, wheel, rig, slips, 0.01, 600, 4.0);
+  bare.options.contact.bulldozing = false;  // W-R has no bulldozing term (6)
+  const auto noBulldozing = scm::runSlipSweep(bare, wheel, rig, slips, 0.01, 600, 4.0);
+  std::printf("| slip | W-R theta_m = 0: pull [N] / torque [N m] / sinkage [mm] | ... and ground-fixed j | scm, deposition "
+              "off | scm, deposition and bulldozing off |\n");
+  for (std::size_t k = 0; k < slips.size(); ++k) {
+    const double s = slips[k];
     const WongReece a = wongReece(sand, 100, 0.15, 0.1, s, {0.0, 0.0, false});
     const WongReece b = wongReece(sand, 100, 0.15, 0.1, s, {0.0, 0.0, true});
-    std::printf("| %.2f | %.2f / %.3f / %.2f | %.2f / %.3f / %.2f |\n", s, a.pull, a.torque, 1e3 * a.sinkage, b.pull,
-                b.torque, 1e3 * b.sinkage);
+    std::printf("| %.2f | %.2f / %.3f / %.2f | %.2f / %.3f / %.2f | %.2f / %.3f / %.2f | %.2f / %.3f / %.2f |\n", s,
+                a.pull, a.torque, 1e3 * a.sinkage, b.pull, b.torque, 1e3 * b.sinkage, noDeposit[k].drawbarPull,
+                noDeposit[k].torque, 1e3 * noDeposit[k].sinkage, noBulldozing[k].drawbarPull, noBulldozing[k].torque,
+                1e3 * noBulldozing[k].sinkage);
   }
   for (std::size_t k = 1; k < slips.size(); ++k) {
     // Both rise with slip (monotonic, to 1 % of the range)...
