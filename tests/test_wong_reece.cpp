@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include "engine/mesh_generators.hpp"
@@ -114,6 +115,20 @@ TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
                 a.pull, a.torque, 1e3 * a.sinkage, b.pull, b.torque, 1e3 * b.sinkage, noDeposit[k].drawbarPull,
                 noDeposit[k].torque, 1e3 * noDeposit[k].sinkage, noBulldozing[k].drawbarPull, noBulldozing[k].torque,
                 1e3 * noBulldozing[k].sinkage);
+  }
+  // The series for scripts/plot_wong_reece.py, in the working directory (build/tests under ctest).
+  {
+    std::ofstream csv("wong_reece.csv");
+    csv << "slip,scm_pull_N,scm_torque_Nm,scm_sinkage_m,wr_pull_N,wr_torque_Nm,wr_sinkage_m,"
+           "wr_peak_at_bottom_ground_j_pull_N,wr_peak_at_bottom_ground_j_torque_Nm,"
+           "scm_no_deposition_no_bulldozing_pull_N,scm_no_deposition_no_bulldozing_torque_Nm\n";
+    csv.precision(10);
+    for (std::size_t k = 0; k < slips.size(); ++k) {
+      const WongReece b = wongReece(sand, 100, 0.15, 0.1, slips[k], {0.0, 0.0, true});
+      csv << slips[k] << ',' << sweep[k].drawbarPull << ',' << sweep[k].torque << ',' << sweep[k].sinkage << ','
+          << wr[k].pull << ',' << wr[k].torque << ',' << wr[k].sinkage << ',' << b.pull << ',' << b.torque << ','
+          << noBulldozing[k].drawbarPull << ',' << noBulldozing[k].torque << '\n';
+    }
   }
   for (std::size_t k = 1; k < slips.size(); ++k) {
     // Both rise with slip (monotonic, to 1 % of the range)...
