@@ -61,6 +61,18 @@ struct RigWheelSample {
   // one radius ahead of the axle, beyond its contact front, and the depth of the wheel's
   // lowest point below it [m]. In a rut this is the rut the wheels ahead left.
   double surfaceAhead = 0.0, sinkageBelowMet = 0.0;
+
+  // Sums and scaling, for means over a window.
+  RigWheelSample& operator+=(const RigWheelSample& o) {
+    drawbarPull += o.drawbarPull, torque += o.torque, verticalForce += o.verticalForce, sinkage += o.sinkage;
+    rolling += o.rolling, surfaceAhead += o.surfaceAhead, sinkageBelowMet += o.sinkageBelowMet;
+    return *this;
+  }
+  RigWheelSample& operator*=(double f) {
+    drawbarPull *= f, torque *= f, verticalForce *= f, sinkage *= f;
+    rolling *= f, surfaceAhead *= f, sinkageBelowMet *= f;
+    return *this;
+  }
 };
 
 // The rig's own state between steps: each slide's height, speed and stiffness sinkage, each

@@ -30,29 +30,12 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
     p.wheels.assign(perWheel.size(), {});
     for (std::size_t k = 0; k < perWheel.size(); ++k) {
       double count = 0;
-      for (std::size_t i = 0; i < perWheel[k].size(); ++i) {
-        if (p.series[i].time < steadyFrom) continue;
-        const RigWheelSample& s = perWheel[k][i];
-        RigWheelSample& a = p.wheels[k];
-        a.drawbarPull += s.drawbarPull;
-        a.torque += s.torque;
-        a.verticalForce += s.verticalForce;
-        a.sinkage += s.sinkage;
-        a.rolling += s.rolling;
-        a.surfaceAhead += s.surfaceAhead;
-        a.sinkageBelowMet += s.sinkageBelowMet;
-        ++count;
-      }
-      if (count > 0) {
-        RigWheelSample& a = p.wheels[k];
-        a.drawbarPull /= count;
-        a.torque /= count;
-        a.verticalForce /= count;
-        a.sinkage /= count;
-        a.rolling /= count;
-        a.surfaceAhead /= count;
-        a.sinkageBelowMet /= count;
-      }
+      for (std::size_t i = 0; i < perWheel[k].size(); ++i)
+        if (p.series[i].time >= steadyFrom) {
+          p.wheels[k] += perWheel[k][i];
+          ++count;
+        }
+      if (count > 0) p.wheels[k] *= 1.0 / count;
     }
     double n = 0, measuredSlip = 0;
     p.drawbarPullMin = p.torqueMin = p.sinkageMin = 1e300;
