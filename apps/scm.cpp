@@ -46,6 +46,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   const auto t0 = std::chrono::steady_clock::now();
   const scm::io::SceneSpec scene = scm::io::readScene(scenePath);
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "scm: warning: %s\n", w.c_str());
   scm::io::ensureDirectory(out);
 
   nlohmann::json summary;

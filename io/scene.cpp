@@ -43,7 +43,7 @@ TriangleMesh generated(const JsonNode& n, F make) {
   }
 }
 
-TriangleMesh readMesh(const JsonNode& n, double spacing) {
+TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string>& warnings) {
   const std::string type = n.choice("type", {"probe", "plate", "wheel", "grouser_wheel", "file"}, "");
   TriangleMesh mesh;
   if (type == "probe") {
@@ -63,8 +63,14 @@ TriangleMesh readMesh(const JsonNode& n, double spacing) {
       mesh = generated(n, [&] { return makeWheel(r, b, segs, wsegs); });
     else
       mesh = generated(n, [&] {
+        const double thickness = n.positive("grouser_thickness");  // [m]
+        // Thinner grousers alias between the vertical rays (spec §3): a warning, not an error.
+        if (thickness < 2 * spacing)
+          warnings.push_back(n.file + ": field '" + n.field("grouser_thickness") + "' = " + formatValue(thickness) +
+                             ": thinner than 2 grid spacings (" + formatValue(2 * spacing) +
+                             " m); grousers alias between the vertical rays (spec §3)");
         return makeGrouserWheel(r, b, segs, wsegs, n.integer("grousers", 1, 1 << 12), n.positive("grouser_height"),
-                                n.positive("grouser_thickness"));
+                                thickness);
       });
   } else {
     MeshImportOptions opt;
@@ -324,7 +330,7 @@ SceneSpec readScene(const std::string& path) {
     if (!b.j.is_object()) throwInput(path, b.path, "", "a body must be a JSON object");
     BodySpec body;
     body.name = b.string("name", "body" + std::to_string(i));
-    body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing);
+    body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing, s.warnings);
     body.pose.position = vec3(b, "position", Eigen::Vector3d::Zero());
     body.pose.orientation = rpyDegrees(vec3(b, "orientation_deg", Eigen::Vector3d::Zero()));
     body.twist.linear = vec3(b, "velocity", Eigen::Vector3d::Zero());

@@ -45,6 +45,8 @@ struct SceneSpec {
   bool vdb = true, png = true, levelSet = false;
   double steadyFrom = -1.0;  // [s] start of the steady window for means (default: half the run)
   std::vector<double> steadyX;  // [x_a, x_b] [m]: the steady window is where each body is in this stretch
+  // Valid but doubtful settings, one line each naming the file, the field and the value.
+  std::vector<std::string> warnings;
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.

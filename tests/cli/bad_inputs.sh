@@ -103,6 +103,21 @@ expect rig_stiffness_factor "$work/rig_stiffness.json" "'rig.stiffness_factor'" 
 rig_scene "$work/rig_wheels.json" '"wheels": [[0.1, 0.0], [0.2]]'
 expect rig_bad_wheel_offset "$work/rig_wheels.json" "'rig.wheels[1]" 
 
+# A doubtful but valid setting warns (file, field, value) and still runs: grousers thinner than
+# two grid spacings alias between the vertical rays (spec §3).
+cat >"$work/thin_grousers.json" <<JSON
+{"scenario": "wheel_rig", "soil": $soil, "terrain": {"spacing": 0.01, "size": [1, 0.4], "origin": [-0.3, -0.2]},
+ "dt": 0.01, "duration": 0.05, "rig": {"mass": 10, "radius": 0.15, "width": 0.1, "speed": 0.1},
+ "bodies": [{"name": "wheel", "mesh": {"type": "grouser_wheel", "radius": 0.15, "width": 0.1, "grousers": 12,
+             "grouser_height": 0.01, "grouser_thickness": 0.005}, "position": [0, 0, 0.15]}]}
+JSON
+msg=$("$scm" run "$work/thin_grousers.json" --out "$work/out_thin" --no-plot 2>&1 >/dev/null); rc=$?
+if [ "$rc" -eq 0 ] && grep -qF "'bodies[0].mesh.grouser_thickness' = 0.005" <<<"$msg" && [ -e "$work/out_thin/summary.json" ]; then
+  echo "ok   thin_grousers_warn: $msg"; passed=$((passed+1))
+else
+  echo "FAIL thin_grousers_warn (exit $rc): $msg"; fail=$((fail+1))
+fi
+
 msg=$("$scm" run "$work/method.json" --out "$work/out_threads" --threads 0 2>&1); rc=$?
 if [ "$rc" -ne 0 ]; then echo "ok   threads_zero (exit $rc)"; passed=$((passed+1)); else echo "FAIL threads_zero"; fail=$((fail+1)); fi
 
