@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <numbers>
+#include <tuple>
 
 #include "engine/mesh_generators.hpp"
 #include "engine/press.hpp"
@@ -73,4 +74,51 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalForcesAndTerrain) {
     EXPECT_EQ(a.soil, b.soil);
     EXPECT_GT(a.soil.size(), 300u);
   }
+}
+
+TEST(Determinism, BodiesFarApartStepAsIfAlone) {
+  // Bodies that share no soil run their footprints and forces in parallel (spec §7): each
+  // must get exactly what it gets alone in the world, force for force and node for node.
+  auto run = [](std::vector<int> which) {
+    scm::Model m;
+    m.soil.n = 1.1;
+    m.soil.kc = 990;
+    m.soil.kphi = 1528430;
+    m.soil.c = 1040;
+    m.soil.phi = m.soil.repose = 28 * std::numbers::pi / 180;
+    m.grid.spacing = 0.005;
+    m.grid.nx = m.grid.ny = 401;
+    m.grid.x0 = m.grid.y0 = -1.0;
+    m.options.soil.erosion = false;  // erosion runs over the union of regions afterwards
+    scm::World w;
+    std::vector<scm::Trajectory> paths;
+    for (int k : which) {
+      w.addBody(scm::Body("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
+      scm::Pose p;
+      p.position = {-0.4 + 0.8 * k, 0.1 * k, 0.15};
+      w.bodies.back().setPose(p);
+      w.bodies.back().setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0 + k, 0)});
+      paths.push_back(scm::Trajectory::constant(p, w.bodies.back().twist().linear, w.bodies.back().twist().angular));
+    }
+    const scm::PressResult r = scm::runPress(m, w, paths, 0.02, 20);
+    std::vector<std::vector<double>> forces(r.series.size());
+    for (std::size_t b = 0; b < r.series.size(); ++b)
+      for (const auto& s : r.series[b])
+        for (int c = 0; c < 3; ++c) forces[b].insert(forces[b].end(), {s.wrench.force[c], s.wrench.moment[c]});
+    std::int64_t units = 0, nodes = 0;
+    w.soil.forEachTouched([&](std::int64_t, std::int64_t, std::int32_t u) {
+      units += u;
+      ++nodes;
+    });
+    return std::make_tuple(forces, units, nodes);
+  };
+  const auto [both, unitsBoth, nodesBoth] = run({0, 1});
+  const auto [first, units0, nodes0] = run({0});
+  const auto [second, units1, nodes1] = run({1});
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0], first[0]);
+  EXPECT_EQ(both[1], second[0]);
+  EXPECT_EQ(unitsBoth, units0 + units1);
+  EXPECT_EQ(nodesBoth, nodes0 + nodes1);
+  EXPECT_GT(nodes0, 0);
 }
