@@ -77,8 +77,8 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalForcesAndTerrain) {
 }
 
 TEST(Determinism, BodiesFarApartStepAsIfAlone) {
-  // Bodies that share no soil run their footprints and forces in parallel (spec §7): each
-  // must get exactly what it gets alone in the world, force for force and node for node.
+  // Bodies that share no soil (spec §7) must each get exactly what they get alone in the
+  // world, force for force and node for node.
   auto run = [](std::vector<int> which) {
     scm::Model m;
     m.soil.n = 1.1;
