@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "engine/mesh_generators.hpp"
 #include "engine/rig.hpp"
@@ -52,9 +53,10 @@ double bekkerFormulaSinkage(const scm::Soil& s, double W, double r, double b) {
 
 struct Settled {
   double sinkage, spread, verticalForce;
+  double rearShare;  // share of the vertical force from nodes behind the axle [-]
 };
 
-Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration = 12.0) {
+Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration = 12.0, double stiffnessFactor = 4.0) {
   scm::Model m;
   m.soil = drySand();
   m.grid.spacing = d;
@@ -77,19 +79,29 @@ Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration 
   rig.speed = 0.05;
   rig.slip = 0.0;
   rig.startX = -0.1;
-  const auto series = scm::runRig(m, w, rig, dt, int(std::lround(duration / dt)));
-  // Steady: the last 3 s.
-  double sum = 0, lo = 1e9, hi = -1e9, fz = 0;
+  rig.stiffnessFactor = stiffnessFactor;
+  scm::RigRun run(m, w, rig, dt);
+  const int steps = int(std::lround(duration / dt));
+  // Steady: the last quarter.
+  double sum = 0, lo = 1e9, hi = -1e9, fz = 0, behind = 0, total = 0;
   std::size_t count = 0;
-  for (const auto& s : series) {
-    if (s.time < duration - 0.25 * duration) continue;  // steady: the last quarter
+  for (int i = 0; i < steps; ++i) {
+    const scm::RigSample s = run.step();
+    if (s.time < duration - 0.25 * duration) continue;
     sum += s.sinkage;
     fz += s.verticalForce;
     lo = std::min(lo, s.sinkage);
     hi = std::max(hi, s.sinkage);
     ++count;
+    const scm::BodyScratch& sc = w.scratch[0];
+    const double axle = w.bodies[0].pose().position.x();
+    for (std::size_t k = 0; k < sc.field.win.size(); ++k) {
+      if (!(sc.field.area[k] > 0)) continue;
+      total += sc.force[k].z();
+      if (sc.field.win.x0 + sc.field.win.li(k) * d < axle) behind += sc.force[k].z();
+    }
   }
-  return {sum / double(count), hi - lo, fz / double(count)};
+  return {sum / double(count), hi - lo, fz / double(count), behind / total};
 }
 
 }  // namespace
@@ -113,12 +125,29 @@ TEST(Rig, SinkageAgainstBekkerAtThreeSpacings) {
   const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
   for (double d : {0.01, 0.005, 0.0025}) {
     const Settled s = rollSlowly(d, 0.01, true);
-    std::printf("d %.4f: Bekker assumptions %.3f mm (%+.2f %%)", d, 1e3 * s.sinkage, 100 * (s.sinkage / exact - 1));
+    std::printf("d %.4f: Bekker assumptions %.3f mm (%+.2f %%, %.2f %% of F_z behind the axle)", d, 1e3 * s.sinkage,
+                100 * (s.sinkage / exact - 1), 100 * s.rearShare);
     const Settled full = rollSlowly(d, 0.01, false);
     std::printf("; with friction, paper centrality, bulldozing %.3f mm (%+.2f %%)\n", 1e3 * full.sinkage,
                 100 * (full.sinkage / exact - 1));
     EXPECT_GT(s.sinkage, 0.5 * exact);  // reported, asserted only at 5 mm (above)
   }
+}
+
+TEST(Rig, TangentStiffnessKeepsTheRearArcUnloaded) {
+  // With the contact force linearised with k = (n + 1/2) W / z alone, the carriage chatters by
+  // micrometres at 2.5 mm and re-loads the nodes just behind the lowest point (docs/model.md);
+  // the tangent stiffness 4 k (RigSpec::stiffnessFactor) keeps them unloaded.
+  const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
+  const Settled soft = rollSlowly(0.0025, 0.01, true, 12.0, 1.0);
+  const Settled stiff = rollSlowly(0.0025, 0.01, true, 12.0, 4.0);
+  const Settled stiffer = rollSlowly(0.0025, 0.01, true, 12.0, 16.0);
+  for (auto [f, s] : {std::pair{1, soft}, std::pair{4, stiff}, std::pair{16, stiffer}})
+    std::printf("2.5 mm, dt 0.01 s, f %2d: sinkage %.3f mm (%+.2f %%), %.2f %% of F_z behind the axle\n", f,
+                1e3 * s.sinkage, 100 * (s.sinkage / exact - 1), 100 * s.rearShare);
+  EXPECT_LT(stiff.rearShare, 0.5 * soft.rearShare);
+  EXPECT_LT(std::abs(stiff.sinkage / exact - 1), std::abs(soft.sinkage / exact - 1));
+  EXPECT_NEAR(stiffer.sinkage / stiff.sinkage, 1.0, 0.005);  // the steady state does not depend on f
 }
 
 TEST(Rig, CarriageIsStableAcrossTimeSteps) {
