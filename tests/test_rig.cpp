@@ -268,16 +268,22 @@ TEST(Rig, TorqueDrivenWheelFindsTheSlipOfItsTorque) {
   auto steady = [&](const scm::RigSpec& r) {
     scm::World w;
     w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
-    double pull = 0, torque = 0, slip = 0, count = 0;
+    double pull = 0, torque = 0, slip = 0, count = 0, early[2] = {1, -1}, late[2] = {1, -1};
     // A torque-driven wheel's slip oscillates slowly about its mean (the shear answers a change
     // of slip only once the soil has passed under the contact), so a long window.
-    for (const auto& s : scm::runRig(m, w, r, 0.01, 1400))
+    for (const auto& s : scm::runRig(m, w, r, 0.01, 1400)) {
+      double* range = s.time < 1.0 ? nullptr : s.time < 4.0 ? early : late;
+      if (range) range[0] = std::min(range[0], s.slip), range[1] = std::max(range[1], s.slip);
       if (s.time >= 4.0) {
         pull += s.drawbarPull;
         torque += s.torque;
         slip += s.slip;
         ++count;
       }
+    }
+    if (r.spin == scm::RigSpin::Torque)
+      std::printf("torque-driven slip: %.3f..%.3f over 1-4 s, %.3f..%.3f over 4-14 s\n", early[0], early[1], late[0],
+                  late[1]);
     return std::array<double, 3>{pull / count, torque / count, slip / count};
   };
   rig.slip = 0.2;

@@ -147,3 +147,60 @@ TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
             gain(sweep[0].drawbarPull, sweep[1].drawbarPull, slips[0], slips[1]));
   EXPECT_LT(gain(wr[e - 1].pull, wr[e].pull, slips[e - 1], slips[e]), gain(wr[0].pull, wr[1].pull, slips[0], slips[1]));
 }
+
+TEST(WongReece, ScmShearDisplacementFollowsAGroundFixedElement) {
+  // Per node, SCM grows j by the rim's slip speed while the node passes under the wheel at the
+  // carriage speed: along the wheel's centre line j must follow the ground-fixed formula
+  // (wongReece's groundJ), not W-R's rim-following one, once no bulldozed soil lies ahead.
+  const Sand sand;
+  const double r = 0.15, slip = 0.05;
+  for (bool deposition : {false, true}) {
+    scm::Model m;
+    m.soil.n = sand.n;
+    m.soil.kc = sand.kc;
+    m.soil.kphi = sand.kphi;
+    m.soil.c = sand.c;
+    m.soil.phi = m.soil.repose = sand.phi;
+    m.soil.shearK = sand.K;
+    m.grid.spacing = 0.005;
+    m.grid.nx = 241;
+    m.grid.ny = 81;
+    m.grid.x0 = -0.3;
+    m.grid.y0 = -0.2;
+    m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
+    m.options.soil.deposition = m.options.soil.erosion = deposition;
+    scm::World w;
+    w.addBody(scm::Body("wheel", scm::makeWheel(r, 0.1, 720, 20), std::tan(sand.phi), 0.005));
+    scm::RigSpec rig;
+    rig.mass = 100 / 9.81;
+    rig.speed = 0.1;
+    rig.slip = slip;
+    rig.startX = -0.1;
+    scm::RigRun run(m, w, rig, 0.01);
+    scm::RigSample last;
+    for (int i = 0; i < 500; ++i) last = run.step();
+    const scm::BodyScratch& sc = w.scratch[0];
+    const scm::kernels::Window& win = sc.shearWindow;
+    const double axle = w.bodies[0].pose().position.x();
+    const double tf = std::acos(1 - last.sinkage / r);
+    const int row = int(std::lround((0.0 - win.y0) / win.d));
+    double worst = 0, front = 0, frontX = -1;
+    for (int li = 0; li < win.nx; ++li) {
+      const double x = win.x0 + li * win.d - axle;
+      if (x < 0 || x > r * std::sin(tf)) continue;  // the pressure zone, bottom to front
+      const double th = std::asin(x / r);
+      const double ground = r * ((std::sin(tf) - std::sin(th)) / (1 - slip) - 0.5 * (tf - th) -
+                                 0.25 * (std::sin(2 * tf) - std::sin(2 * th)));
+      const double j = sc.shearLast[win.index(li, row)];
+      worst = std::max(worst, std::abs(j - ground));
+      if (x > frontX) frontX = x, front = j - ground;
+    }
+    std::printf("deposition %s: j along the centre line differs from the ground-fixed formula by at most %.2f mm; "
+                "at the front of the pressure zone (x %.3f m) by %+.2f mm\n",
+                deposition ? "on " : "off", 1e3 * worst, frontX, 1e3 * front);
+    if (!deposition) {
+      EXPECT_LT(worst, 0.001);  // 1 mm, 4 % of K: the kinematics agree
+    }
+  }
+}
+
