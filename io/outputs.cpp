@@ -258,12 +258,14 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
           << ',' << num(p.torque) << ',' << num(p.torqueMin) << ',' << num(p.torqueMax) << ',' << num(p.sinkage) << ','
           << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';
     nlohmann::json wheels = nlohmann::json::array();
-    for (const RigWheelSample& w : p.wheels)
-      wheels.push_back({{"x_offset", scene.rig.wheelOffsets[&w - p.wheels.data()].x()},
-                        {"y_offset", scene.rig.wheelOffsets[&w - p.wheels.data()].y()},
+    for (std::size_t k = 0; k < p.wheels.size(); ++k) {
+      const RigWheelSample& w = p.wheels[k];
+      wheels.push_back({{"x_offset", scene.rig.wheelOffsets[k].x()},
+                        {"y_offset", scene.rig.wheelOffsets[k].y()},
                         {"drawbar_pull", w.drawbarPull}, {"torque", w.torque}, {"vertical_force", w.verticalForce},
                         {"sinkage", w.sinkage}, {"rolling_resistance", w.rolling},
                         {"surface_ahead", w.surfaceAhead}, {"sinkage_below_met_surface", w.sinkageBelowMet}});
+    }
     list.push_back({{"wheels", wheels},
                     {"slip", p.slip},
                     {"drawbar_pull", p.drawbarPull},
