@@ -119,7 +119,10 @@ std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, doub
   RigRun run(m, w, rig, dt);
   std::vector<RigSample> out;
   out.reserve(std::size_t(std::max(steps, 0)));
-  if (perWheel) perWheel->assign(rig.wheelOffsets.size(), {});
+  if (perWheel) {
+    perWheel->assign(rig.wheelOffsets.size(), {});
+    for (auto& wheel : *perWheel) wheel.reserve(out.capacity());  // no growth inside the loop
+  }
   std::vector<RigWheelSample> wheels;
   for (int i = 0; i < steps; ++i) {
     out.push_back(run.step(perWheel ? &wheels : nullptr));
