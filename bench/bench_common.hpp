@@ -41,6 +41,34 @@ inline Soil dlrA() {
   return s;
 }
 
+// Dry sand (SCM-MODEL.md §8), with Janosi-Hanamoto K 0.025 m.
+inline Soil drySand() {
+  Soil s;
+  s.name = "dry sand";
+  s.n = 1.1;
+  s.kc = 990.0;
+  s.kphi = 1528430.0;
+  s.c = 1040.0;
+  s.phi = 28.0 * std::numbers::pi / 180.0;
+  s.repose = s.phi;
+  s.shearK = 0.025;
+  return s;
+}
+
+// DLR soil simulant D (datasets/soils/dlr-d.json, SCM-MODEL.md §9), K the spec's default 0.01 m.
+inline Soil dlrD() {
+  Soil s;
+  s.name = "DLR-D";
+  s.n = 1.8;
+  s.kc = -667500.0;
+  s.kphi = 1.92e8;
+  s.c = 300.0;
+  s.phi = 30.4 * std::numbers::pi / 180.0;
+  s.repose = s.phi;
+  s.shearK = 0.01;
+  return s;
+}
+
 // Grid spacing arguments are given in micrometres so that they stay integers.
 inline double metres(std::int64_t micrometres) { return double(micrometres) * 1e-6; }
 

@@ -19,12 +19,7 @@ void BM_RigStep(benchmark::State& state) {
   const double d = metres(state.range(0));
   const double reach = 4.0;  // [m] room to roll for ~6000 steps
   Model m = flatModel(d, reach, kernels::FootprintMethod::Subcell);
-  m.soil.n = 1.1;
-  m.soil.kc = 990;
-  m.soil.kphi = 1528430;
-  m.soil.c = 1040;
-  m.soil.phi = m.soil.repose = 28 * std::numbers::pi / 180;
-  m.soil.shearK = 0.025;
+  m.soil = drySand();
   m.options.soil.deposition = true;
   m.options.soil.erosion = true;
   m.options.contact.frictionModel = kernels::FrictionModel::JanosiHanamoto;
@@ -51,21 +46,14 @@ void BM_RigStep(benchmark::State& state) {
 
 BENCHMARK(BM_RigStep)->ArgsProduct({{10000, 5000, 2500}, {1, 2}})->ArgNames({"d_um", "threads"})->UseRealTime();
 
-// The rover scene's set-up (datasets/scenes/rover-drawbar-dlr-d.json, DLR-D from
-// datasets/soils/dlr-d.json, SCM-MODEL.md §9).
+// The rover scene's set-up (datasets/scenes/rover-drawbar-dlr-d.json).
 void BM_RoverStep(benchmark::State& state) {
   auto limit = threadLimit(state.range(1));
   const double d = metres(state.range(0));
   const double dt = 0.01;
   const double reach = 4.0;  // [m] room to roll for ~6000 steps
   Model m = flatModel(d, reach, kernels::FootprintMethod::Subcell);
-  m.soil.name = "DLR-D";
-  m.soil.n = 1.8;
-  m.soil.kc = -667500.0;
-  m.soil.kphi = 1.92e8;
-  m.soil.c = 300.0;
-  m.soil.phi = m.soil.repose = 30.4 * std::numbers::pi / 180;
-  m.soil.shearK = 0.01;
+  m.soil = dlrD();
   m.options.soil.deposition = true;
   m.options.soil.erosion = true;
   m.options.contact.frictionModel = kernels::FrictionModel::JanosiHanamoto;

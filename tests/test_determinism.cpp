@@ -8,6 +8,7 @@
 
 #include "engine/mesh_generators.hpp"
 #include "engine/press.hpp"
+#include "test_models.hpp"
 
 namespace {
 
@@ -18,15 +19,7 @@ struct Trace {
 
 Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-  scm::Model m;
-  m.soil.n = 1.1;
-  m.soil.kc = 990;
-  m.soil.kphi = 1528430;
-  m.soil.c = 1040;
-  m.soil.phi = m.soil.repose = 28 * std::numbers::pi / 180;
-  m.grid.spacing = 0.005;
-  m.grid.nx = m.grid.ny = 401;
-  m.grid.x0 = m.grid.y0 = -1.0;
+  scm::Model m = scm::testing::drySandTerrain(0.005, 401, 401, -1.0, -1.0);
   m.options.footprint = method;
   scm::World w;
   // A plate tilted 20 degrees, dragged sideways and pressed down (friction, bulldozing).
@@ -80,15 +73,7 @@ TEST(Determinism, BodiesFarApartStepAsIfAlone) {
   // Bodies that share no soil (spec §7) must each get exactly what they get alone in the
   // world, force for force and node for node.
   auto run = [](std::vector<int> which) {
-    scm::Model m;
-    m.soil.n = 1.1;
-    m.soil.kc = 990;
-    m.soil.kphi = 1528430;
-    m.soil.c = 1040;
-    m.soil.phi = m.soil.repose = 28 * std::numbers::pi / 180;
-    m.grid.spacing = 0.005;
-    m.grid.nx = m.grid.ny = 401;
-    m.grid.x0 = m.grid.y0 = -1.0;
+    scm::Model m = scm::testing::drySandTerrain(0.005, 401, 401, -1.0, -1.0);
     m.options.soil.erosion = false;  // erosion runs over the union of regions afterwards
     scm::World w;
     std::vector<scm::Trajectory> paths;

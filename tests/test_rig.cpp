@@ -10,18 +10,11 @@
 #include "engine/mesh_generators.hpp"
 #include "engine/rig.hpp"
 #include "engine/step.hpp"
+#include "test_models.hpp"
 
 namespace {
 
-scm::Soil drySand() {
-  scm::Soil s;
-  s.n = 1.1;
-  s.kc = 990;
-  s.kphi = 1528430;
-  s.c = 1040;
-  s.phi = s.repose = 28 * std::numbers::pi / 180;
-  return s;
-}
+using scm::testing::drySand;
 
 // Reference (in the test, not the engine): the sinkage z0 at which the front arc of a rigid
 // wheel carries W under Bekker's law with the exact circular geometry,
@@ -57,13 +50,7 @@ struct Settled {
 };
 
 Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration = 12.0, double stiffnessFactor = 4.0) {
-  scm::Model m;
-  m.soil = drySand();
-  m.grid.spacing = d;
-  m.grid.nx = std::int64_t(1.2 / d) + 1;
-  m.grid.ny = std::int64_t(0.4 / d) + 1;
-  m.grid.x0 = -0.3;
-  m.grid.y0 = -0.2;
+  scm::Model m = scm::testing::drySandTerrain(d, std::int64_t(1.2 / d) + 1, std::int64_t(0.4 / d) + 1, -0.3, -0.2);
   if (bekkerAssumptions) {
     m.options.centrality = scm::kernels::Centrality::Uniform;
     m.options.contact.friction = false;
@@ -166,14 +153,7 @@ TEST(Rig, TowedWheelFindsItsSpinAndNeedsPulling) {
   // A free-rolling (towed) wheel: its spin is solved implicitly each step; the soil's torque
   // about the axle then vanishes on average and the carriage must pull it (negative drawbar pull).
   for (auto model : {scm::kernels::FrictionModel::Coulomb, scm::kernels::FrictionModel::JanosiHanamoto}) {
-    scm::Model m;
-    m.soil = drySand();
-    m.soil.shearK = 0.025;
-    m.grid.spacing = 0.005;
-    m.grid.nx = 241;
-    m.grid.ny = 81;
-    m.grid.x0 = -0.3;
-    m.grid.y0 = -0.2;
+    scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.3, -0.2);
     m.options.contact.frictionModel = model;
     scm::World w;
     w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
@@ -212,13 +192,7 @@ TEST(Rig, WheelPressedWithoutRollingSinksLessThanARollingOne) {
   // arc meets soil it has already pressed (spec §8). Its reference is Bekker's law on both
   // arcs: each carries W/2. Bekker's assumptions as above; lowered 0.02 mm per step.
   const double W = 100, r = 0.15, b = 0.1, d = 0.005;
-  scm::Model m;
-  m.soil = drySand();
-  m.grid.spacing = d;
-  m.grid.nx = 121;
-  m.grid.ny = 81;
-  m.grid.x0 = -0.3;
-  m.grid.y0 = -0.2;
+  scm::Model m = scm::testing::drySandTerrain(d, 121, 81, -0.3, -0.2);
   m.options.centrality = scm::kernels::Centrality::Uniform;
   m.options.contact.friction = false;
   m.options.contact.bulldozing = false;
@@ -252,14 +226,7 @@ TEST(Rig, WheelPressedWithoutRollingSinksLessThanARollingOne) {
 
 TEST(Rig, TorqueDrivenWheelFindsTheSlipOfItsTorque) {
   // Driven at the torque a wheel needs at slip 0.2, a free spin settles at that slip and pull.
-  scm::Model m;
-  m.soil = drySand();
-  m.soil.shearK = 0.025;
-  m.grid.spacing = 0.005;
-  m.grid.nx = 441;  // 2.2 m: room for 14 s at 0.1 m/s
-  m.grid.ny = 81;
-  m.grid.x0 = -0.3;
-  m.grid.y0 = -0.2;
+  scm::Model m = scm::testing::drySandTerrain(0.005, 441, 81, -0.3, -0.2);  // 2.2 m: room for 14 s at 0.1 m/s
   m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
   scm::RigSpec rig;
   rig.mass = 100 / 9.81;

@@ -7,22 +7,12 @@
 
 #include "engine/mesh_generators.hpp"
 #include "engine/slip_sweep.hpp"
+#include "test_models.hpp"
 
 namespace {
 
 scm::Model drySandModel() {
-  scm::Model m;
-  m.soil.n = 1.1;
-  m.soil.kc = 990;
-  m.soil.kphi = 1528430;
-  m.soil.c = 1040;
-  m.soil.phi = m.soil.repose = 28 * std::numbers::pi / 180;
-  m.soil.shearK = 0.025;
-  m.grid.spacing = 0.005;
-  m.grid.nx = 241;
-  m.grid.ny = 81;
-  m.grid.x0 = -0.3;
-  m.grid.y0 = -0.2;
+  scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.3, -0.2);
   m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
   return m;
 }

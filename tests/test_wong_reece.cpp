@@ -9,12 +9,9 @@
 
 #include "engine/mesh_generators.hpp"
 #include "engine/slip_sweep.hpp"
+#include "test_models.hpp"
 
 namespace {
-
-struct Sand {
-  double n = 1.1, kc = 990, kphi = 1528430, c = 1040, phi = 28 * std::numbers::pi / 180, K = 0.025;
-};
 
 struct WongReece {
   double sinkage, pull, torque;
@@ -36,7 +33,7 @@ struct Variant {
 // passes under the wheel at the carriage speed (dt = r cos theta dtheta / v), so
 // j(theta) = r [(sin theta_f - sin theta) / (1 - s) - (theta_f - theta) / 2
 //              - (sin 2 theta_f - sin 2 theta) / 4], about 1 / (1 - s) times the former.
-WongReece wongReece(const Sand& s, double W, double r, double b, double slip, const Variant& v = {}) {
+WongReece wongReece(const scm::Soil& s, double W, double r, double b, double slip, const Variant& v = {}) {
   const double Kb = s.kc / b + s.kphi;
   auto integrals = [&](double tf, double& fz, double& fx, double& T) {
     const double tm = (v.c1 + v.c2 * slip) * tf;
@@ -50,7 +47,7 @@ WongReece wongReece(const Sand& s, double W, double r, double b, double slip, co
       const double j = v.groundJ ? r * ((std::sin(tf) - std::sin(th)) / (1 - slip) - 0.5 * (tf - th) -
                                         0.25 * (std::sin(2 * tf) - std::sin(2 * th)))
                                  : r * ((tf - th) - (1 - slip) * (std::sin(tf) - std::sin(th)));
-      const double tau = (s.c + sigma * std::tan(s.phi)) * (1 - std::exp(-std::max(j, 0.0) / s.K));
+      const double tau = (s.c + sigma * std::tan(s.phi)) * (1 - std::exp(-std::max(j, 0.0) / s.shearK));
       fz += r * b * (sigma * std::cos(th) + tau * std::sin(th)) * dth;
       fx += r * b * (tau * std::cos(th) - sigma * std::sin(th)) * dth;
       T += r * r * b * tau * dth;
@@ -69,20 +66,9 @@ WongReece wongReece(const Sand& s, double W, double r, double b, double slip, co
 }  // namespace
 
 TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
-  const Sand sand;
+  const scm::Soil sand = scm::testing::drySand();
   const std::vector<double> slips{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
-  scm::Model m;
-  m.soil.n = sand.n;
-  m.soil.kc = sand.kc;
-  m.soil.kphi = sand.kphi;
-  m.soil.c = sand.c;
-  m.soil.phi = m.soil.repose = sand.phi;
-  m.soil.shearK = sand.K;
-  m.grid.spacing = 0.005;
-  m.grid.nx = 241;
-  m.grid.ny = 81;
-  m.grid.x0 = -0.3;
-  m.grid.y0 = -0.2;
+  scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.3, -0.2);
   m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
   scm::RigSpec rig;
   rig.mass = 100 / 9.81;
@@ -152,21 +138,10 @@ TEST(WongReece, ScmShearDisplacementFollowsAGroundFixedElement) {
   // Per node, SCM grows j by the rim's slip speed while the node passes under the wheel at the
   // carriage speed: along the wheel's centre line j must follow the ground-fixed formula
   // (wongReece's groundJ), not W-R's rim-following one, once no bulldozed soil lies ahead.
-  const Sand sand;
+  const scm::Soil sand = scm::testing::drySand();
   const double r = 0.15, slip = 0.05;
   for (bool deposition : {false, true}) {
-    scm::Model m;
-    m.soil.n = sand.n;
-    m.soil.kc = sand.kc;
-    m.soil.kphi = sand.kphi;
-    m.soil.c = sand.c;
-    m.soil.phi = m.soil.repose = sand.phi;
-    m.soil.shearK = sand.K;
-    m.grid.spacing = 0.005;
-    m.grid.nx = 241;
-    m.grid.ny = 81;
-    m.grid.x0 = -0.3;
-    m.grid.y0 = -0.2;
+    scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.3, -0.2);
     m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
     m.options.soil.deposition = m.options.soil.erosion = deposition;
     scm::World w;

@@ -1,0 +1,36 @@
+#pragma once
+// The soil and terrain most tests run on: the spec's dry sand (§8) on a flat grid.
+#include <cstdint>
+#include <numbers>
+
+#include "engine/model.hpp"
+
+namespace scm::testing {
+
+// Dry sand (spec §8): n 1.1, kc 990 N/m^(n+1), kphi 1528430 N/m^(n+2), c 1040 Pa, phi 28 deg
+// (repose the same), Janosi-Hanamoto K 0.025 m.
+inline Soil drySand() {
+  Soil s;
+  s.name = "dry sand";
+  s.n = 1.1;
+  s.kc = 990;
+  s.kphi = 1528430;
+  s.c = 1040;
+  s.phi = s.repose = 28 * std::numbers::pi / 180;
+  s.shearK = 0.025;
+  return s;
+}
+
+// Dry sand on a flat terrain (h0 = 0) of spacing d [m], nx x ny nodes, node (0, 0) at (x0, y0) [m].
+inline Model drySandTerrain(double d, std::int64_t nx, std::int64_t ny, double x0, double y0) {
+  Model m;
+  m.soil = drySand();
+  m.grid.spacing = d;
+  m.grid.nx = nx;
+  m.grid.ny = ny;
+  m.grid.x0 = x0;
+  m.grid.y0 = y0;
+  return m;
+}
+
+}  // namespace scm::testing
