@@ -4,11 +4,13 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -19,7 +21,9 @@
 #include "engine/bevameter.hpp"
 #include "engine/errors.hpp"
 #include "engine/press.hpp"
+#include "engine/timing.hpp"
 #include "io/outputs.hpp"
+#include "io/rig_series_writer.hpp"
 #include "io/scene.hpp"
 #include "io/terrain_image.hpp"
 #include "io/terrain_vdb.hpp"
@@ -41,6 +45,27 @@ std::string drawPlot(const std::string& script, const std::string& dir) {
   return "script not found";
 }
 
+// The process's peak resident set (VmHWM in /proc/self/status) [bytes]; 0 where unknown.
+std::uint64_t peakRssBytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::uint64_t(std::stoull(line.substr(6))) * 1024u;  // kB
+  return 0;
+}
+
+// Where the run's time went, as shares of the stage times' sum.
+void printTiming(const scm::RunTiming& t) {
+  const scm::StageTimes& s = t.stages;
+  const double total = std::max(s.total(), 1e-300);
+  std::printf("timing: %llu steps, %.3g s wall, %.3g s simulated, real-time factor %.3g\n",
+              (unsigned long long)t.steps, t.wallSeconds, t.simulatedSeconds, t.realTimeFactor());
+  std::printf("stages: pose %.1f%%, footprint %.1f%%, contact %.1f%%, displacement %.1f%%, deposition %.1f%%, "
+              "erosion %.1f%%, output %.1f%% (of %.3g s)\n",
+              100 * s.pose / total, 100 * s.footprint / total, 100 * s.contact / total, 100 * s.displacement / total,
+              100 * s.deposition / total, 100 * s.erosion / total, 100 * s.output / total, s.total());
+}
+
 int run(const std::string& scenePath, const std::string& out, int threads, bool plot) {
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
@@ -49,13 +74,24 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "scm: warning: %s\n", w.c_str());
   scm::io::ensureDirectory(out);
 
+  // Wall time from here (the scene read) to the summary; stage times from the worlds.
+  scm::RunTiming timing;
+  const auto tRun = std::chrono::steady_clock::now();
   nlohmann::json summary;
   if (scene.scenario == scm::io::Scenario::Bevameter) {
     scm::app::Progress bar("bevameter");
     const scm::BevameterResult r =
         scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter, std::ref(bar));
     bar.finish();
-    summary = scm::io::writeBevameterOutputs(out, scene, r);
+    for (const auto& c : r.cases) {
+      timing.steps += c.steps;
+      timing.simulatedSeconds += double(c.steps);  // quasi-static: dt = 1 s per sinkage step
+      timing.stages += c.timing;
+    }
+    {
+      const scm::StageClock clock(timing.stages.output);
+      summary = scm::io::writeBevameterOutputs(out, scene, r);
+    }
     if (plot) {
       summary["files"]["plot"] = "bevameter.png";
       summary["plot"] = drawPlot("plot_bevameter.py", out);
@@ -77,11 +113,20 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     // Each case's deformed terrain, written as its case ends (cases run in parallel).
     std::mutex written;
     std::vector<nlohmann::json> terrains(scene.slips.size());
+    std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
     auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
       char tag[32];
       std::snprintf(tag, sizeof tag, "slip%.3f", slip);
       nlohmann::json t = {{"slip", slip}};
       std::lock_guard<std::mutex> lock(written);
+      timing.steps += world.steps;
+      timing.simulatedSeconds += world.time;
+      timing.stages += world.timing;
+      t["touched_nodes"] = world.soil.touchedNodes();
+      t["bytes"] = world.soil.memoryBytes();
+      touchedNodes += world.soil.touchedNodes();
+      terrainBytes += world.soil.memoryBytes();
+      const scm::StageClock clock(timing.stages.output);
       if (scene.vdb) {
         scm::io::TerrainVdbOptions o;
         o.levelSet = scene.levelSet;
@@ -96,11 +141,28 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
       }
       terrains[c] = t;
     };
+    std::vector<double> caseSlips = scene.slips;  // the sweep's case order
+    std::sort(caseSlips.begin(), caseSlips.end());
+    scm::io::RigSeriesWriter series(out, caseSlips, scene.seriesEvery);
+    std::vector<scm::StageTimes> seriesTime(caseSlips.size());  // per case: no shared sum across threads
+    auto sample = [&](std::size_t c, const scm::RigSample& s) {
+      const scm::StageClock clock(seriesTime[c].output);
+      series.add(c, s);
+    };
     const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
-                                         scene.rigSteadyFrom, std::ref(bar), terrain);
+                                         scene.rigSteadyFrom, std::ref(bar), terrain, sample);
+    for (const auto& t : seriesTime) timing.stages += t;
     bar.finish();
-    summary = scm::io::writeRigOutputs(out, scene, sweep);
+    {
+      const scm::StageClock clock(timing.stages.output);
+      summary = scm::io::writeRigOutputs(out, scene, sweep);
+      series.finish();
+    }
     summary["terrains"] = terrains;
+    summary["terrain"] = {{"touched_nodes", touchedNodes},
+                          {"bytes", terrainBytes},
+                          {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
+                          {"cases", scene.slips.size()}};
     const double W = scene.rig.mass * scene.rig.gravity;  // [N]
     const double perWheel = W / double(scene.rig.wheelOffsets.size());
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
@@ -134,6 +196,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     scm::app::Progress bar("press");
     nlohmann::json snapshots = nlohmann::json::array();
     auto snapshot = [&](const std::string& tag, double t) {
+      const scm::StageClock clock(world.timing.output);
       nlohmann::json s = {{"time", t}};
       if (scene.vdb) {
         scm::io::TerrainVdbOptions o;
@@ -158,7 +221,13 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     });
     bar.finish();
     snapshot("final", world.time);
-    summary = scm::io::writePressOutputs(out, scene, r, world);
+    {
+      const scm::StageClock clock(world.timing.output);
+      summary = scm::io::writePressOutputs(out, scene, r, world);
+    }
+    timing.steps = world.steps;
+    timing.simulatedSeconds = world.time;
+    timing.stages = world.timing;
     summary["snapshots"] = snapshots;
     for (const auto& b : summary["bodies"])
       std::printf("%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
@@ -177,6 +246,10 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   summary["soil"] = {{"name", scene.model.soil.name}, {"file", scene.soilFile}};
   summary["threads"] = threads;
   summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  timing.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tRun).count();
+  summary["timing"] = scm::io::timingSummary(timing);
+  summary["memory"] = {{"peak_rss_bytes", peakRssBytes()}};
+  printTiming(timing);
   const std::string path = scm::io::writeSummary(out, summary);
   std::printf("outputs in %s (summary: %s)\n", out.c_str(), path.c_str());
   return 0;

@@ -59,7 +59,10 @@ BevameterCase runProbeCase(const Soil& soil, const ModelOptions& opt, const Beva
     const double z = k * spec.sinkageStep;
     Pose pose;
     pose.position = Eigen::Vector3d(spec.offsetX, spec.offsetY, -z);
-    world.bodies[0].setPose(pose);
+    {
+      const StageClock clock(world.timing.pose);
+      world.bodies[0].setPose(pose);
+    }
     step(model, world, 1.0);
     const BodyContact& bc = world.contacts[0];
     c.sinkage.push_back(z);
@@ -71,6 +74,8 @@ BevameterCase runProbeCase(const Soil& soil, const ModelOptions& opt, const Beva
       c.maxForceError = std::max(c.maxForceError, std::abs(c.force.back() / c.ideal.back() - 1.0));
   }
   c.displacedVolume = world.displacedTotal;
+  c.steps = world.steps;
+  c.timing = world.timing;
   return c;
 }
 

@@ -8,6 +8,7 @@
 
 #include "engine/identification.hpp"
 #include "engine/model.hpp"
+#include "engine/timing.hpp"
 
 namespace scm {
 
@@ -35,6 +36,8 @@ struct BevameterCase {
   std::vector<double> sinkage, force, ideal, area, bstar;  // per step [m], [N], [N], [m^2], [m]
   double maxForceError = 0.0;  // largest |F/F_ideal - 1| at sinkage >= fitMinSinkage
   double displacedVolume = 0.0;  // [m^3]
+  std::uint64_t steps = 0;       // steps run
+  StageTimes timing;             // per stage [s]
 };
 
 struct BevameterIdentification {

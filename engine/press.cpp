@@ -15,9 +15,12 @@ PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& pa
   r.erosionPasses.reserve(std::size_t(steps));
   for (int k = 0; k < steps; ++k) {
     const double t = w.time + dt;
-    for (std::size_t b = 0; b < w.bodies.size(); ++b) {
-      w.bodies[b].setPose(paths[b].pose(t));
-      w.bodies[b].setTwist(paths[b].twist(t));
+    {
+      const StageClock clock(w.timing.pose);
+      for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+        w.bodies[b].setPose(paths[b].pose(t));
+        w.bodies[b].setTwist(paths[b].twist(t));
+      }
     }
     step(m, w, dt);
     for (std::size_t b = 0; b < w.bodies.size(); ++b) {

@@ -33,7 +33,11 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
   if (!(rig.mass > 0 && rig.gravity > 0 && rig.radius > 0 && rig.zeta >= 0 && dt > 0))
     throw std::invalid_argument("rig: mass, gravity, radius and dt must be > 0, zeta >= 0");
   omega_ = drivenWheelOmega(rig.radius, rig.speed, rig.slip);
-  z_.assign(nw, rig.startZ);
+  // Each axle starts startZ above the undisturbed surface under it (on a DEM the wheels of a
+  // rover stand at different heights).
+  z_.resize(nw);
+  for (std::size_t k = 0; k < nw; ++k)
+    z_[k] = m.base.height(rig.startX + rig.wheelOffsets[k].x(), rig.wheelOffsets[k].y()) + rig.startZ;
   vz_.assign(nw, 0.0);
   // Sinkage behind each slide's stiffness estimate: a running mean over the steps in contact,
   // so that k (and the damping) do not jump when a wheel loses contact for a step (a jump
@@ -55,14 +59,17 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   const double massShare = rig_.mass / double(nw);
   const double zRefRate = std::min(1.0, dt / 0.1);             // 0.1 s running mean
   const double t = w_.time + dt;
-  for (std::size_t k = 0; k < nw; ++k) {
-    // Pose at the end of the step, then the contact there.
-    Pose pose;
-    pose.position = Eigen::Vector3d(rig_.startX + rig_.speed * t + rig_.wheelOffsets[k].x(), rig_.wheelOffsets[k].y(), z_[k]);
-    spin_[k] = Eigen::Quaterniond(Eigen::AngleAxisd(omega_ * dt, Eigen::Vector3d::UnitY())) * spin_[k];
-    pose.orientation = spin_[k];
-    w_.bodies[k].setPose(pose);
-    w_.bodies[k].setTwist({Eigen::Vector3d(rig_.speed, 0, vz_[k]), Eigen::Vector3d(0, omega_, 0)});
+  {
+    const StageClock clock(w_.timing.pose);
+    for (std::size_t k = 0; k < nw; ++k) {
+      // Pose at the end of the step, then the contact there.
+      Pose pose;
+      pose.position = Eigen::Vector3d(rig_.startX + rig_.speed * t + rig_.wheelOffsets[k].x(), rig_.wheelOffsets[k].y(), z_[k]);
+      spin_[k] = Eigen::Quaterniond(Eigen::AngleAxisd(omega_ * dt, Eigen::Vector3d::UnitY())) * spin_[k];
+      pose.orientation = spin_[k];
+      w_.bodies[k].setPose(pose);
+      w_.bodies[k].setTwist({Eigen::Vector3d(rig_.speed, 0, vz_[k]), Eigen::Vector3d(0, omega_, 0)});
+    }
   }
   scm::step(m_, w_, dt);
   const double W = share * std::min(1.0, t / std::max(rig_.rampTime, 1e-12));

@@ -33,7 +33,7 @@ struct RigSpec {
   // >= 1: with 1 a wheel chatters by micrometres and re-loads its rear arc (docs/model.md).
   double stiffnessFactor = 4.0;
   double startX = 0.0;        // axle x at t = 0 [m]
-  double startZ = 0.15;       // axle height at t = 0 [m] (wheel touching the surface)
+  double startZ = 0.15;       // axle height at t = 0 above the undisturbed surface under it [m] (radius: touching)
   // Wheels on the carriage (a tethered rover: several), axle positions (x, y) relative to
   // the carriage reference [m]. Each rides on its own vertical slide carrying an equal share
   // of the load: an ideal load-equalising suspension (every wheel carries W / count).

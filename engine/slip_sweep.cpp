@@ -11,10 +11,18 @@ namespace scm {
 std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
                                      const std::vector<double>& slips, double dt, int steps, double steadyFrom,
                                      const std::function<void(std::size_t, std::size_t)>& progress,
-                                     const SweepCaseDone& caseDone) {
+                                     const SweepCaseDone& caseDone, const SweepSample& onSample) {
   std::vector<double> sorted = slips;
   std::sort(sorted.begin(), sorted.end());
   std::vector<SweepPoint> out(sorted.size());
+  // The steady window's length, from the same time accumulation the world does, so that
+  // its halves (for the drift) are known before the run.
+  std::size_t windowSteps = 0;
+  double clock = 0.0;
+  for (int k = 0; k < steps; ++k) windowSteps += (clock += dt) >= steadyFrom;
+  // Progress in steps over all cases, reported every kReport steps of a case.
+  constexpr int kReport = 256;
+  const std::size_t totalSteps = sorted.size() * std::size_t(std::max(steps, 0));
   std::atomic<std::size_t> done{0};
   std::mutex report;
   tbb::parallel_for(std::size_t(0), sorted.size(), [&](std::size_t c) {
@@ -24,24 +32,29 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
     r.slip = sorted[c];
     SweepPoint& p = out[c];
     p.slip = r.slip;
-    std::vector<std::vector<RigWheelSample>> perWheel;
-    p.series = runRig(m, w, r, dt, steps, {}, &perWheel);
-    if (caseDone) caseDone(c, r.slip, w);
-    p.wheels.assign(perWheel.size(), {});
-    for (std::size_t k = 0; k < perWheel.size(); ++k) {
-      double count = 0;
-      for (std::size_t i = 0; i < perWheel[k].size(); ++i)
-        if (p.series[i].time >= steadyFrom) {
-          p.wheels[k] += perWheel[k][i];
-          ++count;
-        }
-      if (count > 0) p.wheels[k] *= 1.0 / count;
-    }
+    p.wheels.assign(rig.wheelOffsets.size(), {});
+    RigRun run(m, w, r, dt);
+    std::vector<RigWheelSample> wheels;
     double n = 0, measuredSlip = 0;
+    double half[2] = {0, 0}, halfCount[2] = {0, 0};
     p.drawbarPullMin = p.torqueMin = p.sinkageMin = 1e300;
     p.drawbarPullMax = p.torqueMax = p.sinkageMax = -1e300;
-    for (const RigSample& s : p.series) {
+    for (int i = 0; i < steps; ++i) {
+      const RigSample s = run.step(&wheels);
+      if (onSample) onSample(c, s);
+      if ((i + 1) % kReport == 0 || i + 1 == steps) {
+        const std::size_t d = done += std::size_t((i + 1) % kReport == 0 ? kReport : (i + 1) % kReport);
+        if (progress) {
+          std::lock_guard<std::mutex> lock(report);
+          progress(d, totalSteps);
+        }
+      }
       if (s.time < steadyFrom) continue;
+      for (std::size_t k = 0; k < wheels.size(); ++k) p.wheels[k] += wheels[k];
+      // Steadiness: the second half of the window against the first.
+      const int h = n < 0.5 * double(windowSteps) ? 0 : 1;
+      half[h] += s.drawbarPull;
+      halfCount[h] += 1;
       n += 1;
       measuredSlip += s.slip;
       p.drawbarPull += s.drawbarPull;
@@ -55,26 +68,16 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
       p.sinkageMin = std::min(p.sinkageMin, s.sinkage);
       p.sinkageMax = std::max(p.sinkageMax, s.sinkage);
     }
-    // Steadiness: the second half of the window against the first.
-    double half[2] = {0, 0}, halfCount[2] = {0, 0}, seen = 0;
-    for (const RigSample& s : p.series) {
-      if (s.time < steadyFrom) continue;
-      const int h = seen++ < 0.5 * n ? 0 : 1;
-      half[h] += s.drawbarPull;
-      halfCount[h] += 1;
-    }
+    if (caseDone) caseDone(c, r.slip, w);
+    p.steadySteps = std::size_t(n);
     if (halfCount[0] > 0 && halfCount[1] > 0) p.drawbarPullDrift = half[1] / halfCount[1] - half[0] / halfCount[0];
     if (n > 0) {
+      for (auto& wheel : p.wheels) wheel *= 1.0 / n;
       p.drawbarPull /= n;
       p.torque /= n;
       p.sinkage /= n;
       p.verticalForce /= n;
       if (rig.spin != RigSpin::Prescribed) p.slip = measuredSlip / n;  // the slip the wheel found
-    }
-    const std::size_t d = ++done;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(report);
-      progress(d, sorted.size());
     }
   });
   return out;

@@ -19,7 +19,7 @@ struct SweepPoint {
   // Mean pull over the second half of the steady window minus that over the first [N]: near
   // zero when the window is steady.
   double drawbarPullDrift = 0.0;
-  std::vector<RigSample> series;
+  std::size_t steadySteps = 0;         // samples in the steady window
   std::vector<RigWheelSample> wheels;  // per wheel: means over the steady window
 };
 
@@ -33,11 +33,16 @@ struct WheelSpec {
 // its world (the deformed terrain).
 using SweepCaseDone = std::function<void(std::size_t, double, const World&)>;
 
+// Called after every step of a case with the case's index and the step's sample, from the
+// thread that runs the case. The sweep keeps no series itself (its memory stays flat over
+// any run length): a caller that wants the series writes it as it comes.
+using SweepSample = std::function<void(std::size_t, const RigSample&)>;
+
 // Runs every slip of `slips` (sorted ascending in the result) for `steps` steps of dt; the
 // means and bands are over samples with time >= steadyFrom [s].
 std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
                                      const std::vector<double>& slips, double dt, int steps, double steadyFrom,
                                      const std::function<void(std::size_t, std::size_t)>& progress = {},
-                                     const SweepCaseDone& caseDone = {});
+                                     const SweepCaseDone& caseDone = {}, const SweepSample& onSample = {});
 
 }  // namespace scm

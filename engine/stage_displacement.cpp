@@ -31,6 +31,7 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
 
   const DeformationOptions& opt = m.options.soil;
   if (opt.deposition) {
+    const StageClock clock(w.timing.deposition);
     s.deposit.assign(n, 0);
     // Soil is not deposited where the body is about to press it again: a border node takes
     // deposit only where the body is at least d tan(repose) above it (behind a rolling

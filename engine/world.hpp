@@ -7,6 +7,7 @@
 
 #include "engine/body.hpp"
 #include "engine/height_field.hpp"
+#include "engine/timing.hpp"
 #include "kernels/contact_forces.hpp"
 #include "kernels/deposition.hpp"
 #include "kernels/erosion.hpp"
@@ -94,6 +95,8 @@ struct World {
   double depositedTotal = 0.0;        // [m^3] over all steps
   double erodedMovedTotal = 0.0;      // [m^3] moved by erosion over all steps
   std::int64_t erodedNetUnits = 0;    // net change of soil by erosion over all steps (exactly 0)
+  std::uint64_t steps = 0;            // steps run
+  StageTimes timing;                  // wall time per stage, summed over the steps [s]
 
   void addBody(Body b);
 };

@@ -13,6 +13,8 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <numbers>
+#include <random>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -369,6 +371,38 @@ void writePng16(const std::string& path, const scm::ElevationGrid& g, double zmi
     std::filesystem::remove(path, ec);  // leave no half-written DEM behind
     throwInput(path, "png", path, std::string("cannot write PNG: ") + c.msg);
   }
+}
+
+scm::ElevationGrid makeRollingDem(const RollingDemOptions& opt) {
+  std::mt19937_64 random(opt.seed);
+  auto uniform = [&] { return double(random() >> 11) * 0x1.0p-53; };  // [0, 1)
+  struct Wave {
+    double kx, ky, phase;
+  };
+  std::vector<Wave> waves;
+  for (int c = 0; c < opt.components; ++c) {
+    const double lambda = opt.wavelength * (0.7 + 0.7 * uniform());
+    const double theta = 2.0 * std::numbers::pi * uniform();
+    const double k = 2.0 * std::numbers::pi / lambda;
+    waves.push_back({k * std::cos(theta), k * std::sin(theta), 2.0 * std::numbers::pi * uniform()});
+  }
+  // Each unit sine has RMS 1/sqrt 2; K independent ones sum to RMS sqrt(K / 2).
+  const double scale = opt.components > 0 ? opt.amplitude / std::sqrt(0.5 * opt.components) : 0.0;
+  scm::ElevationGrid g;
+  g.nx = opt.nx;
+  g.ny = opt.ny;
+  g.x0 = opt.x0;
+  g.y0 = opt.y0;
+  g.cell = opt.cell;
+  g.z.resize(std::size_t(g.nx) * std::size_t(g.ny));
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = opt.x0 + i * opt.cell, y = opt.y0 + j * opt.cell;
+      double z = 0.0;
+      for (const Wave& w : waves) z += std::sin(w.kx * x + w.ky * y + w.phase);
+      g.z[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)] = scale * z;
+    }
+  return g;
 }
 
 }  // namespace scm::io

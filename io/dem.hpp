@@ -1,6 +1,7 @@
 #pragma once
 // Readers (and a PNG writer) for the undisturbed base surface h0(x, y) as a regular grid.
 // A DEM must be complete: a hole in the base surface is an input error, not a guess.
+#include <cstdint>
 #include <string>
 
 #include "engine/base_surface.hpp"
@@ -29,5 +30,23 @@ scm::ElevationGrid readPng16(const std::string& path, const PngDemOptions& opt);
 // The inverse of readPng16 (row 0 written = north): v = round((z - zmin) / (zmax - zmin) 65535).
 // A height outside [zmin, zmax] [m] or a non-finite one -> InputError; no silent clamping.
 void writePng16(const std::string& path, const scm::ElevationGrid& g, double zmin, double zmax);
+
+// A rolling base surface generated from a seed, for long traverses without a shipped DEM:
+// the sum of `components` plane waves of wavelengths between 0.7 and 1.4 x `wavelength`,
+// in random directions and phases, scaled so that the heights' RMS is `amplitude`
+// (steepest slopes about 2 pi amplitude / wavelength x sqrt 2). Sampled every `cell` over
+// [x0, x0 + (nx - 1) cell] x [y0, y0 + (ny - 1) cell]. The random numbers come from
+// std::mt19937_64 (its sequence is fixed by the standard) turned into doubles here, so
+// a seed gives the same surface on every platform.
+struct RollingDemOptions {
+  double cell = 1.0;            // sample spacing [m]
+  double x0 = 0.0, y0 = 0.0;    // world position of sample (0, 0) [m]
+  int nx = 2, ny = 2;           // samples along x and y
+  double amplitude = 0.2;       // RMS height [m]
+  double wavelength = 40.0;     // typical wavelength [m]
+  int components = 4;           // plane waves
+  std::uint64_t seed = 1;
+};
+scm::ElevationGrid makeRollingDem(const RollingDemOptions& opt);
 
 }  // namespace scm::io

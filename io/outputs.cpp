@@ -238,6 +238,7 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
             {"nodes", {scene.model.grid.nx, scene.model.grid.ny}},
             {"touched_nodes", world.soil.touchedNodes()},
             {"memory_bytes", world.soil.memoryBytes()},
+            {"bytes", world.soil.memoryBytes()},
             {"bytes_per_touched_node", touched > 0 ? double(world.soil.memoryBytes()) / touched : 0.0}}},
           {"non_finite_node_forces", nonFinite},
           {"wheels", wheels},
@@ -245,15 +246,11 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
 }
 
 nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep) {
-  std::ostringstream series, table;
-  series << "slip,time_s,x_m,z_m,drawbar_pull_N,torque_Nm,vertical_force_N,sinkage_m,wheel_slip\n";
+  std::ostringstream table;
   table << "slip,drawbar_pull_N,drawbar_pull_min_N,drawbar_pull_max_N,torque_Nm,torque_min_Nm,torque_max_Nm,"
            "sinkage_m,sinkage_min_m,sinkage_max_m,vertical_force_N\n";
   nlohmann::json list = nlohmann::json::array();
   for (const SweepPoint& p : sweep) {
-    for (const RigSample& s : p.series)
-      series << num(p.slip) << ',' << num(s.time) << ',' << num(s.x) << ',' << num(s.z) << ',' << num(s.drawbarPull)
-             << ',' << num(s.torque) << ',' << num(s.verticalForce) << ',' << num(s.sinkage) << ',' << num(s.slip) << '\n';
     table << num(p.slip) << ',' << num(p.drawbarPull) << ',' << num(p.drawbarPullMin) << ',' << num(p.drawbarPullMax)
           << ',' << num(p.torque) << ',' << num(p.torqueMin) << ',' << num(p.torqueMax) << ',' << num(p.sinkage) << ','
           << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';
@@ -278,7 +275,8 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
                     {"sinkage_min", p.sinkageMin},
                     {"sinkage_max", p.sinkageMax},
                     {"vertical_force", p.verticalForce},
-                    {"drawbar_pull_drift", p.drawbarPullDrift}});
+                    {"drawbar_pull_drift", p.drawbarPullDrift},
+                    {"steady_steps", p.steadySteps}});
   }
   // Per wheel (a rover: which wheel meets which rut): steady means per slip.
   std::ostringstream perWheel;
@@ -292,7 +290,6 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
                << num(w.torque) << ',' << num(w.verticalForce) << ',' << num(w.rolling) << ',' << num(w.sinkage) << ','
                << num(w.surfaceAhead) << ',' << num(w.sinkageBelowMet) << '\n';
     }
-  writeFileAtomic(dir, "rig_series.csv", series.str());
   writeFileAtomic(dir, "sweep.csv", table.str());
   writeFileAtomic(dir, "sweep_wheels.csv", perWheel.str());
   nlohmann::json out = {{"scenario", "wheel_rig"},
@@ -307,6 +304,22 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
     out["vertical_force"] = sweep[0].verticalForce;
   }
   return out;
+}
+
+nlohmann::json timingSummary(const RunTiming& t) {
+  const StageTimes& s = t.stages;
+  return {{"steps", t.steps},
+          {"wall_seconds", t.wallSeconds},
+          {"simulated_seconds", t.simulatedSeconds},
+          {"real_time_factor", t.realTimeFactor()},
+          {"stages",
+           {{"pose", s.pose},
+            {"footprint", s.footprint},
+            {"contact", s.contact},
+            {"displacement", s.displacement},
+            {"deposition", s.deposition},
+            {"erosion", s.erosion},
+            {"output", s.output}}}};
 }
 
 std::string writeSummary(const std::string& dir, const nlohmann::json& summary) {

@@ -8,6 +8,7 @@
 #include "engine/bevameter.hpp"
 #include "engine/press.hpp"
 #include "engine/slip_sweep.hpp"
+#include "engine/timing.hpp"
 #include "engine/world.hpp"
 #include "io/scene.hpp"
 
@@ -27,8 +28,13 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
 nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
                                  const World& world);
 
-// rig_series.csv, sweep.csv; returns the summary (not yet written).
+// sweep.csv, sweep_wheels.csv (rig_series.csv is streamed: io/rig_series_writer.hpp);
+// returns the summary (not yet written).
 nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep);
+
+// summary.json's "timing": steps, wall and simulated seconds, real-time factor and the
+// seconds per stage (engine/timing.hpp).
+nlohmann::json timingSummary(const RunTiming& t);
 
 std::string writeSummary(const std::string& dir, const nlohmann::json& summary);
 

@@ -100,9 +100,26 @@ void readTerrain(const JsonNode& t, Model& m) {
     return;
   }
   const JsonNode b = t.child("base");
-  const std::string type = b.choice("type", {"flat", "esri_ascii", "png16"}, "flat");
+  const std::string type = b.choice("type", {"flat", "esri_ascii", "png16", "rolling"}, "flat");
   if (type == "flat") {
     m.base = BaseSurface::flat(b.number("z", 0.0));
+  } else if (type == "rolling") {
+    // Generated over the whole terrain (plus one sample), docs/scenes.md.
+    RollingDemOptions o;
+    o.cell = b.positive("cell");
+    const double lx = double(m.grid.nx - 1) * m.grid.spacing, ly = double(m.grid.ny - 1) * m.grid.spacing;
+    if (lx / o.cell > 1e4 || ly / o.cell > 1e4)
+      throwInput(b.file, b.field("cell"), formatValue(o.cell), "more than 10^4 samples per side; use a coarser cell");
+    o.x0 = m.grid.x0;
+    o.y0 = m.grid.y0;
+    o.nx = int(std::ceil(lx / o.cell)) + 2;
+    o.ny = int(std::ceil(ly / o.cell)) + 2;
+    o.amplitude = b.number("amplitude");
+    if (o.amplitude < 0) throwInput(b.file, b.field("amplitude"), formatValue(o.amplitude), "must be >= 0 m");
+    o.wavelength = b.positive("wavelength");
+    o.components = b.integer("components", 4, 1, 64);
+    o.seed = std::uint64_t(b.integer("seed", 1, 0, 1 << 30));
+    m.base = BaseSurface::dem(makeRollingDem(o));
   } else if (type == "esri_ascii") {
     m.base = BaseSurface::dem(readEsriAscii(resolve(b.file, b.string("file"))));
   } else {
@@ -315,6 +332,7 @@ SceneSpec readScene(const std::string& path) {
     s.vdb = o.boolean("vdb", true);
     s.png = o.boolean("png", true);
     s.levelSet = o.boolean("level_set", false);
+    s.seriesEvery = o.integer("series_every", 1, 1, 1 << 30);
     s.steadyFrom = o.number("steady_from", -1.0);
     if (o.has("steady_x")) {
       s.steadyX = o.numbers("steady_x", 2, 2);

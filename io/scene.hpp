@@ -43,6 +43,7 @@ struct SceneSpec {
   // Outputs of a press scene.
   std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
   bool vdb = true, png = true, levelSet = false;
+  int seriesEvery = 1;       // rig_series.csv: every n-th step
   double steadyFrom = -1.0;  // [s] start of the steady window for means (default: half the run)
   std::vector<double> steadyX;  // [x_a, x_b] [m]: the steady window is where each body is in this stretch
   // Valid but doubtful settings, one line each naming the file, the field and the value.

@@ -27,8 +27,11 @@ add_test(NAME cli.wheel_rig_contract
 add_test(NAME cli.rover_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/rover_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.throughput_contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/throughput_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.bad_inputs cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
-  cli.wheel_rig_contract cli.rover_contract PROPERTIES TIMEOUT 600)
+  cli.wheel_rig_contract cli.rover_contract cli.throughput_contract PROPERTIES TIMEOUT 600)
 
 # The installed package: find_package(scm) -> scm::scm in a separate project.
 add_test(NAME install.consumer

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <cstdint>
 #include <filesystem>
@@ -431,4 +432,40 @@ TEST(Dem, WritePng16RejectsHeightsOutsideTheRange) {
   EXPECT_TRUE(contains(inputErrorOf([&] { scm::io::writePng16(path, g, 0.0, 2.0); }), "z[3]"));
   g.z.pop_back();
   EXPECT_TRUE(contains(inputErrorOf([&] { scm::io::writePng16(path, g, 0.0, 2.0); }), path));
+}
+
+// The generated rolling base of the traverse scenes: a seed fixes it, its heights' RMS is the
+// amplitude asked for (over many wavelengths), and its slopes stay within the bound the
+// sum of the K waves' steepest slopes allows (2 pi A / lambda_min x sqrt(2 K)).
+TEST(Dem, RollingBaseIsFixedBySeedWithTheAskedRms) {
+  scm::io::RollingDemOptions o;
+  o.cell = 2.0;
+  o.nx = o.ny = 501;  // 1 km square: 25 wavelengths
+  o.amplitude = 0.25;
+  o.wavelength = 40.0;
+  o.components = 4;
+  o.seed = 7;
+  const scm::ElevationGrid a = scm::io::makeRollingDem(o), b = scm::io::makeRollingDem(o);
+  EXPECT_EQ(a.z, b.z);
+  o.seed = 8;
+  const scm::ElevationGrid c = scm::io::makeRollingDem(o);
+  EXPECT_NE(a.z, c.z);
+  double sum2 = 0.0, mean = 0.0, steepest = 0.0;
+  for (std::size_t k = 0; k < a.z.size(); ++k) {
+    sum2 += a.z[k] * a.z[k];
+    mean += a.z[k];
+  }
+  for (int j = 0; j + 1 < a.ny; ++j)
+    for (int i = 0; i + 1 < a.nx; ++i) {
+      const double z = a.z[std::size_t(j * a.nx + i)];
+      steepest = std::max({steepest, std::abs(a.z[std::size_t(j * a.nx + i + 1)] - z) / o.cell,
+                           std::abs(a.z[std::size_t((j + 1) * a.nx + i)] - z) / o.cell});
+    }
+  const double n = double(a.z.size());
+  EXPECT_NEAR(std::sqrt(sum2 / n), o.amplitude, 0.1 * o.amplitude);
+  EXPECT_LT(std::abs(mean / n), 0.1 * o.amplitude);
+  const double bound = 2 * M_PI * o.amplitude / (0.7 * o.wavelength) * std::sqrt(2.0 * o.components);
+  std::printf("steepest slope %.4f (%.2f deg), bound %.4f\n", steepest, std::atan(steepest) * 180 / M_PI, bound);
+  EXPECT_GT(steepest, 0.1 * bound);
+  EXPECT_LT(steepest, bound);
 }
