@@ -1,4 +1,4 @@
-# Google Benchmark programs: the four bench_*.cpp files make one executable, scm_bench.
+# Google Benchmark programs: the bench_*.cpp files make one executable, scm_bench.
 #   cmake --build build --target scm_bench && build/bench/scm_bench --benchmark_filter=BM_Step
 # See bench/README.md for what each benchmark measures.
 add_executable(scm_bench
@@ -7,6 +7,7 @@ add_executable(scm_bench
   bench_contact.cpp
   bench_step.cpp
   bench_erosion.cpp
+  bench_deposition.cpp
   bench_rig.cpp)
 target_link_libraries(scm_bench PRIVATE scm TBB::tbb benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(scm_bench PRIVATE ${SCM_WARNINGS})

@@ -14,5 +14,5 @@ add_library(scm_kernels STATIC
 target_include_directories(scm_kernels PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/scm>)
-target_link_libraries(scm_kernels PUBLIC TBB::tbb embree Eigen3::Eigen)
+target_link_libraries(scm_kernels PUBLIC TBB::tbb embree Eigen3::Eigen PRIVATE PkgConfig::FFTW3)
 target_compile_options(scm_kernels PRIVATE ${SCM_WARNINGS})

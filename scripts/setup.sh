@@ -9,7 +9,7 @@ packages=(g++ cmake ninja-build pkg-config
   libembree-dev libtbb-dev libeigen3-dev libassimp-dev
   libopenvdb-dev libboost-iostreams-dev zlib1g-dev python3-imath
   libbenchmark-dev libgtest-dev libgmock-dev
-  nlohmann-json3-dev libcli11-dev libpng-dev
+  nlohmann-json3-dev libcli11-dev libpng-dev libfftw3-dev
   libopenvdb-tools python3-matplotlib)
 
 missing=()
