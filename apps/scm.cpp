@@ -114,6 +114,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     std::mutex written;
     std::vector<nlohmann::json> terrains(scene.slips.size());
     std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
+    std::uint64_t subcellSteps = 0, subcellFallbacks = 0;
     auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
       char tag[32];
       std::snprintf(tag, sizeof tag, "slip%.3f", slip);
@@ -122,6 +123,10 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
       timing.steps += world.steps;
       timing.simulatedSeconds += world.time;
       timing.stages += world.timing;
+      for (const auto& b : world.scratch) {
+        subcellSteps += b.footprintSteps;
+        subcellFallbacks += b.footprintFallbacks;
+      }
       t["touched_nodes"] = world.soil.touchedNodes();
       t["bytes"] = world.soil.memoryBytes();
       touchedNodes += world.soil.touchedNodes();
@@ -163,6 +168,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
                           {"bytes", terrainBytes},
                           {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
                           {"cases", scene.slips.size()}};
+    summary["footprint"] = {{"subcell_footprints", subcellSteps}, {"sampled_fallbacks", subcellFallbacks}};
     const double W = scene.rig.mass * scene.rig.gravity;  // [N]
     const double perWheel = W / double(scene.rig.wheelOffsets.size());
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace scm {
 
@@ -28,6 +29,18 @@ double BaseSurface::height(double x, double y) const {
   const int i1 = std::min(i + 1, g.nx - 1), j1 = std::min(j + 1, g.ny - 1);
   auto at = [&](int a, int b) { return g.z[std::size_t(b) * std::size_t(g.nx) + std::size_t(a)]; };
   return (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i1, j)) + fv * ((1 - fu) * at(i, j1) + fu * at(i1, j1));
+}
+
+double BaseSurface::maxOver(double xlo, double ylo, double xhi, double yhi) const {
+  if (grid_.z.empty()) return flatZ_;
+  const ElevationGrid& g = grid_;
+  auto index = [](double c, int n) { return std::clamp(int(std::floor(c)), 0, n - 1); };
+  const int i0 = index((xlo - g.x0) / g.cell, g.nx), i1 = std::min(index((xhi - g.x0) / g.cell, g.nx) + 1, g.nx - 1);
+  const int j0 = index((ylo - g.y0) / g.cell, g.ny), j1 = std::min(index((yhi - g.y0) / g.cell, g.ny) + 1, g.ny - 1);
+  double z = -std::numeric_limits<double>::infinity();
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) z = std::max(z, g.z[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)]);
+  return z;
 }
 
 }  // namespace scm

@@ -21,6 +21,9 @@ class BaseSurface {
 
   // Bilinear inside the DEM; clamped to the edge samples outside it.
   double height(double x, double y) const;
+  // An upper bound of the height over [xlo, xhi] x [ylo, yhi] [m]: the highest DEM sample of
+  // the cells the rectangle touches (bilinear never exceeds its corners).
+  double maxOver(double xlo, double ylo, double xhi, double yhi) const;
   bool isFlat() const { return grid_.z.empty(); }
   const ElevationGrid& grid() const { return grid_; }
 

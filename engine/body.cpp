@@ -1,5 +1,7 @@
 #include "engine/body.hpp"
 
+#include <algorithm>
+
 namespace scm {
 namespace {
 
@@ -14,12 +16,47 @@ std::unique_ptr<kernels::RayCaster> buildCaster(const TriangleMesh& m) {
   return std::make_unique<kernels::RayCaster>(v, t);
 }
 
+// Triangles sorted by the Morton code of their centroid in the mesh's box and cut into
+// equal runs: spatially compact clusters, each with its own box.
+constexpr std::size_t kClusters = 64;
+
+std::uint32_t spread3(std::uint32_t v) {  // 10 bits -> every third bit
+  v = (v | (v << 16)) & 0x030000FFu;
+  v = (v | (v << 8)) & 0x0300F00Fu;
+  v = (v | (v << 4)) & 0x030C30C3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+
 }  // namespace
 
 Body::Body(std::string name, TriangleMesh mesh, double mu, double vEps)
     : name_(std::move(name)), mesh_(std::move(mesh)), mu_(mu), vEps_(vEps) {
   localNormals_ = mesh_.vertexNormals();
   caster_ = buildCaster(mesh_);
+  surface_ = kernels::SurfaceMesh(mesh_.vertices, mesh_.triangles);
+  const Eigen::Vector3d lo = mesh_.lower(), extent = (mesh_.upper() - lo).cwiseMax(1e-300);
+  const std::size_t nt = mesh_.triangles.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (auto v : mesh_.triangles[t]) c += mesh_.vertices[v];
+    const Eigen::Vector3d u = ((c / 3.0 - lo).cwiseQuotient(extent) * 1023.0).cwiseMax(0.0).cwiseMin(1023.0);
+    keyed[t] = {spread3(std::uint32_t(u.x())) | (spread3(std::uint32_t(u.y())) << 1) | (spread3(std::uint32_t(u.z())) << 2),
+                std::uint32_t(t)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  const std::size_t count = std::min(kClusters, nt);
+  for (std::size_t c = 0; c < count; ++c) {
+    Box b{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
+    for (std::size_t k = c * nt / count; k < (c + 1) * nt / count; ++k)
+      for (auto v : mesh_.triangles[keyed[k].second]) {
+        b.lo = b.lo.cwiseMin(mesh_.vertices[v]);
+        b.hi = b.hi.cwiseMax(mesh_.vertices[v]);
+      }
+    localBoxes_.push_back(b);
+  }
+  worldBoxes_.resize(localBoxes_.size());
   setPose(Pose{});
 }
 
@@ -28,16 +65,30 @@ void Body::setPose(const Pose& p) {
   pose_.orientation.normalize();
   const Eigen::Matrix3d R = pose_.orientation.toRotationMatrix();
   caster_->setRotation(R);
-  // Bounds of the rotated local box corners.
-  const Eigen::Vector3d l = mesh_.lower(), u = mesh_.upper();
+  // Each cluster's box turned: centre moved, half-extent through |R| (the rotated box's bounds).
+  const Eigen::Matrix3d A = R.cwiseAbs();
   lo_ = Eigen::Vector3d::Constant(1e300);
   hi_ = Eigen::Vector3d::Constant(-1e300);
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner((c & 1) ? u.x() : l.x(), (c & 2) ? u.y() : l.y(), (c & 4) ? u.z() : l.z());
-    const Eigen::Vector3d w = pose_.position + R * corner;
-    lo_ = lo_.cwiseMin(w);
-    hi_ = hi_.cwiseMax(w);
+  for (std::size_t c = 0; c < localBoxes_.size(); ++c) {
+    const Eigen::Vector3d centre = pose_.position + R * (0.5 * (localBoxes_[c].lo + localBoxes_[c].hi));
+    const Eigen::Vector3d half = A * (0.5 * (localBoxes_[c].hi - localBoxes_[c].lo));
+    worldBoxes_[c] = {centre - half, centre + half};
+    lo_ = lo_.cwiseMin(worldBoxes_[c].lo);
+    hi_ = hi_.cwiseMax(worldBoxes_[c].hi);
   }
+}
+
+bool Body::boundsBelow(double zcut, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const {
+  lo = Eigen::Vector2d::Constant(1e300);
+  hi = Eigen::Vector2d::Constant(-1e300);
+  bool any = false;
+  for (const Box& b : worldBoxes_) {
+    if (!(b.lo.z() < zcut)) continue;
+    any = true;
+    lo = lo.cwiseMin(b.lo.head<2>());
+    hi = hi.cwiseMax(b.hi.head<2>());
+  }
+  return any;
 }
 
 kernels::RayFrame Body::rayFrame() const {

@@ -9,6 +9,7 @@
 #include "engine/mesh.hpp"
 #include "kernels/footprint.hpp"
 #include "kernels/ray_caster.hpp"
+#include "kernels/surface_mesh.hpp"
 
 namespace scm {
 
@@ -37,17 +38,28 @@ class Body {
   void setPose(const Pose& p);  // moves the BVH by its instance transform
   void setTwist(const Twist& t) { twist_ = t; }
 
-  // World-space axis-aligned bounds of the posed mesh [m].
+  // World-space axis-aligned bounds of the posed mesh [m] (the union of its clusters').
   Eigen::Vector3d worldLower() const { return lo_; }
   Eigen::Vector3d worldUpper() const { return hi_; }
+  // The horizontal bounds of the parts of the body that reach below height zcut [m]: the
+  // only place where it can press soil no higher than zcut. False when no part does.
+  bool boundsBelow(double zcut, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const;
   kernels::RayFrame rayFrame() const;
+  const kernels::SurfaceMesh& surface() const { return surface_; }
 
   // World vertices and normals of the posed mesh (the columns method), into reused buffers.
   void worldVertices(std::vector<Eigen::Vector3d>& v, std::vector<Eigen::Vector3d>& n) const;
 
  private:
+  // A box per spatially compact cluster of triangles, in the body frame (built once) and
+  // in the world (moved with the pose): cheap bounds that stay tight as the body turns.
+  struct Box {
+    Eigen::Vector3d lo, hi;
+  };
   std::string name_;
   TriangleMesh mesh_;
+  kernels::SurfaceMesh surface_;
+  std::vector<Box> localBoxes_, worldBoxes_;
   std::vector<Eigen::Vector3d> localNormals_;
   std::unique_ptr<kernels::RayCaster> caster_;
   Pose pose_;

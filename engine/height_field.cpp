@@ -2,6 +2,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -42,6 +43,7 @@ std::int32_t HeightField::offset(std::int64_t i, std::int64_t j) const {
 }
 
 void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) {
+  maxUnits_ = std::max(maxUnits_, units);
   impl_->grid->tree().setValueOn(voxel(i, j), units);
 }
 

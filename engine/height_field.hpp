@@ -27,6 +27,9 @@ class HeightField {
   static std::int32_t toUnits(double metres);  // rounds; throws past the +-21 m range
   static double toMetres(std::int32_t units) { return units * kUnit; }
 
+  // An upper bound of every offset stored so far [units]: the largest ever set (never below 0).
+  std::int32_t maxOffsetBound() const { return maxUnits_; }
+
   std::uint64_t touchedNodes() const;  // nodes holding a stored value
   std::uint64_t memoryBytes() const;   // the tree's own memory
   std::int64_t sumUnits() const;       // sum of all offsets (volume bookkeeping)
@@ -42,6 +45,7 @@ class HeightField {
  private:
   void visit(const std::function<void(std::int64_t, std::int64_t, std::int32_t)>& f) const;
   std::unique_ptr<Impl> impl_;
+  std::int32_t maxUnits_ = 0;
 };
 
 }  // namespace scm

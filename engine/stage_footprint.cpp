@@ -6,9 +6,15 @@ namespace scm {
 void detectFootprint(const Model& m, World& w, std::size_t b) {
   const Body& body = w.bodies[b];
   BodyScratch& s = w.scratch[b];
-  // Only the nodes under the body's projected bounds (plus one ring for the boundary) are read.
+  // Only nodes where the body reaches below the highest the soil can be under it (the base's
+  // highest sample there plus the largest offset ever stored), plus one ring for the
+  // boundary: a wheel's window is its lower part, not its whole projected box.
   const Eigen::Vector3d lo = body.worldLower(), hi = body.worldUpper();
-  const kernels::Window win = windowFor(m.grid, lo.x(), lo.y(), hi.x(), hi.y(), 1);
+  const double zcut = m.base.maxOver(lo.x(), lo.y(), hi.x(), hi.y()) + HeightField::toMetres(w.soil.maxOffsetBound());
+  Eigen::Vector2d blo, bhi;
+  kernels::Window win;
+  win.d = m.grid.spacing;
+  if (body.boundsBelow(zcut, blo, bhi)) win = windowFor(m.grid, blo.x(), blo.y(), bhi.x(), bhi.y(), 1);
   s.field.resize(win);
   if (win.size() == 0) return;
   gatherHeights(m.grid, m.base, w.soil, win, s.units, s.field.h, s.field.h0);
@@ -24,10 +30,19 @@ void detectFootprint(const Model& m, World& w, std::size_t b) {
       kernels::castNodeRays(body.caster(), frame, s.field);
       kernels::wholeCellAreas(s.field);
       break;
-    case kernels::FootprintMethod::Subcell:
+    case kernels::FootprintMethod::Subcell: {
       kernels::castNodeRays(body.caster(), frame, s.field);
-      kernels::subcellAreas(body.caster(), frame, m.options.subcell, s.field);
+      // The contour traced through the mesh; the sampled lattice where it cannot be.
+      const kernels::TraceReport trace = m.options.subcell.traced
+                                             ? kernels::tracedAreas(body.caster(), frame, body.surface(), s.field, s.trace)
+                                             : kernels::TraceReport{};
+      ++s.footprintSteps;
+      if (!trace.ok) {
+        ++s.footprintFallbacks;
+        kernels::subcellAreas(body.caster(), frame, m.options.subcell, s.field);
+      }
       break;
+    }
   }
 }
 

@@ -48,6 +48,9 @@ struct BodyScratch {
   // with the window it was laid out in.
   std::vector<double> shearBefore, shearAfter, shearLast;
   kernels::Window shearWindow;
+  kernels::TraceScratch trace;          // the traced sub-cell footprint's buffers
+  std::uint64_t footprintSteps = 0;     // sub-cell footprints computed
+  std::uint64_t footprintFallbacks = 0; // of those, the ones the trace left to the sampled lattice
 };
 
 // The erosion pass's buffers and what its last step did.

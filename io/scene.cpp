@@ -266,6 +266,7 @@ void readRig(const JsonNode& n, SceneSpec& s) {
 ModelOptions readOptions(const JsonNode& o) {
   ModelOptions opt;
   opt.footprint = footprintMethod(o, "footprint", o.string("footprint", "subcell"));
+  opt.subcell.traced = o.boolean("subcell_traced", opt.subcell.traced);
   opt.subcell.samples = o.integer("subcell_samples", opt.subcell.samples, 1, 16);
   opt.subcell.bisections = o.integer("subcell_bisections", opt.subcell.bisections, 0, 30);
   opt.centrality = o.choice("centrality", {"paper", "uniform"}, "paper") == "paper" ? kernels::Centrality::Paper

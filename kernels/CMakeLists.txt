@@ -8,9 +8,11 @@ add_library(scm_kernels STATIC
   footprint_wholecell.cpp
   footprint_rays.cpp
   footprint_subcell.cpp
+  footprint_traced.cpp
   marching_squares.cpp
   patches.cpp
-  ray_caster.cpp)
+  ray_caster.cpp
+  surface_mesh.cpp)
 target_include_directories(scm_kernels PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/scm>)

@@ -7,9 +7,11 @@
 //            covered fraction of its dual cell and the contour is located inside cells.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "kernels/ray_caster.hpp"
+#include "kernels/surface_mesh.hpp"
 #include "kernels/window.hpp"
 
 namespace scm::kernels {
@@ -24,6 +26,7 @@ struct FootprintField {
   std::vector<double> h0;                // undisturbed base height [m] (input)
   std::vector<double> zb;                // body's lowest surface over the node centre [m], +inf if none
   std::vector<Eigen::Vector3d> normal;   // body normal at that hit, into the soil (n_z <= 0)
+  std::vector<std::int32_t> prim;        // the triangle the node's ray hit, -1 if none (rays)
   std::vector<std::uint8_t> inside;      // node centre under the body and below the soil
   std::vector<double> area;              // covered horizontal area of the dual cell [m^2]
   std::vector<double> zcell;             // body height over the covered part of the cell [m]
@@ -45,8 +48,9 @@ struct RayFrame {
 };
 
 struct SubcellOptions {
-  int samples = 4;      // sub-cells per dual-cell side: (samples+1)^2 corner rays
-  int bisections = 10;  // rays per boundary crossing on a sub-cell edge
+  bool traced = true;   // follow the contour through the mesh (exact); false: the sampled lattice only
+  int samples = 4;      // lattice: sub-cells per dual-cell side, (samples+1)^2 corner rays
+  int bisections = 10;  // lattice: rays per boundary crossing on a sub-cell edge
 };
 
 // rays: one vertical ray per window node -> zb, normal, inside.
@@ -61,8 +65,34 @@ void lowestVertexColumns(const std::vector<Eigen::Vector3d>& worldVertices,
 // contour is the marching-squares line of the penetration h - zb on the node grid.
 void wholeCellAreas(FootprintField& f);
 
-// subcell: covered fraction of each boundary cell and the contour inside it.
+// subcell, sampled: covered fraction of each boundary cell and the contour inside it from a
+// lattice of (samples + 1)^2 rays per boundary cell and bisection rays per crossing. The
+// reference the traced method is tested against, and its fall-back.
 void subcellAreas(const RayCaster& rc, const RayFrame& frame, const SubcellOptions& opt,
                   FootprintField& f);
+
+// subcell, traced (footprint_traced.cpp): the contour followed through the mesh, exact for a
+// piecewise planar body on soil that is planar within each grid cell; area, contour, zcell
+// and ncell of every node from it. Needs castNodeRays first. Returns ok = false, leaving
+// area, contour, zcell and ncell to be filled by the caller, when the contour cannot be
+// followed consistently with the node rays (a part of the body hidden under another, a
+// contour through a node, a mesh whose adjacency is broken).
+struct TraceReport {
+  bool ok = false;
+  int failure = 0;    // why not (internal code; 0 when ok)
+  int loops = 0;      // closed contours followed
+  int rays = 0;       // verification and centroid rays cast
+  int points = 0;     // contour vertices
+};
+struct TraceScratch {
+  TraceScratch();
+  ~TraceScratch();
+  TraceScratch(TraceScratch&&) noexcept;
+  TraceScratch& operator=(TraceScratch&&) noexcept;
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+TraceReport tracedAreas(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f,
+                        TraceScratch& scratch);
 
 }  // namespace scm::kernels

@@ -12,6 +12,7 @@ void lowestVertexColumns(const std::vector<Eigen::Vector3d>& worldVertices,
   const Window& w = f.win;
   std::fill(f.zb.begin(), f.zb.end(), std::numeric_limits<double>::infinity());
   std::fill(f.normal.begin(), f.normal.end(), Eigen::Vector3d(0, 0, -1));
+  std::fill(f.prim.begin(), f.prim.end(), -1);
   for (std::size_t v = 0; v < worldVertices.size(); ++v) {
     const Eigen::Vector3d& p = worldVertices[v];
     const long li = std::lround((p.x() - w.x0) / w.d);

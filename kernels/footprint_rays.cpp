@@ -27,6 +27,7 @@ void castNodeRays(const RayCaster& rc, const RayFrame& frame, FootprintField& f)
         rc.castUp(count, ox, oy, oz, tfar, t, prim);
         for (int k = 0; k < count; ++k) {
           const std::size_t n = w.index(li0 + k, lj);
+          f.prim[n] = prim[k];
           if (prim[k] >= 0) {
             f.zb[n] = zorigin + double(t[k]);
             f.normal[n] = rc.soilNormal(prim[k]);

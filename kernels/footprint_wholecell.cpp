@@ -13,6 +13,7 @@ void FootprintField::resize(const Window& w) {
   h0.resize(n);
   zb.resize(n);
   normal.resize(n);
+  prim.resize(n);
   inside.resize(n);
   area.resize(n);
   zcell.resize(n);

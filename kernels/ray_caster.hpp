@@ -25,6 +25,7 @@ class RayCaster {
 
   // Sets the body-to-world rotation of the instance and commits the top-level scene.
   void setRotation(const Eigen::Matrix3d& R);
+  const Eigen::Matrix3d& rotation() const { return R_; }  // body to world
 
   // Upward (+z world) rays from origins relative to the body position [m].
   // Writes the hit distance (kMiss if none) and the hit triangle (-1 if none).

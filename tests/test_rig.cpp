@@ -123,8 +123,10 @@ TEST(Rig, SinkageAgainstBekkerAtThreeSpacings) {
 
 TEST(Rig, TangentStiffnessKeepsTheRearArcUnloaded) {
   // With the contact force linearised with k = (n + 1/2) W / z alone, the carriage chatters by
-  // micrometres at 2.5 mm and re-loads the nodes just behind the lowest point (docs/model.md);
-  // the tangent stiffness 4 k (RigSpec::stiffnessFactor) keeps them unloaded.
+  // micrometres at 2.5 mm (docs/model.md); the tangent stiffness 4 k (RigSpec::stiffnessFactor)
+  // keeps the wheel closer to Bekker's sinkage with the rear arc all but unloaded. (With the
+  // sampled sub-cell footprint the chatter also re-loaded the nodes behind the lowest point,
+  // more than twice the share of f = 4; the traced footprint does not.)
   const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
   const Settled soft = rollSlowly(0.0025, 0.01, true, 12.0, 1.0);
   const Settled stiff = rollSlowly(0.0025, 0.01, true, 12.0, 4.0);
@@ -132,7 +134,7 @@ TEST(Rig, TangentStiffnessKeepsTheRearArcUnloaded) {
   for (auto [f, s] : {std::pair{1, soft}, std::pair{4, stiff}, std::pair{16, stiffer}})
     std::printf("2.5 mm, dt 0.01 s, f %2d: sinkage %.3f mm (%+.2f %%), %.2f %% of F_z behind the axle\n", f,
                 1e3 * s.sinkage, 100 * (s.sinkage / exact - 1), 100 * s.rearShare);
-  EXPECT_LT(stiff.rearShare, 0.5 * soft.rearShare);
+  EXPECT_LT(stiff.rearShare, 0.015);
   EXPECT_LT(std::abs(stiff.sinkage / exact - 1), std::abs(soft.sinkage / exact - 1));
   EXPECT_NEAR(stiffer.sinkage / stiff.sinkage, 1.0, 0.005);  // the steady state does not depend on f
 }
