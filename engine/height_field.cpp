@@ -1,7 +1,9 @@
 #include "engine/height_field.hpp"
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tree/ValueAccessor.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -11,11 +13,64 @@
 namespace scm {
 namespace {
 
-// A 2D node (i, j) maps onto voxel (j >> 3, i, j & 7): one 8x8x8 leaf then holds a dense
-// 8 (i) x 64 (j) patch of nodes, ~4.5 bytes per node instead of ~36 for the plane z = 0
-// (measured in shared/TOOLCHAIN.md).
+// The 2-D node grid in a 3-D OpenVDB tree (docs/model.md, "VDB layout"). The tree is
+// root -> internal 2^3 -> internal 2^2 -> leaf 2^2 per axis. At every level the node's
+// 3 L child-index bits (L its log2 dimension) are kIBits bits of i and the rest bits of j,
+// child index = (j bits << kIBits) | i bits, so every table is a dense 2-D array: a leaf
+// holds an 8 x 8 patch of nodes (i contiguous in its buffer), the internal nodes
+// 8 x 8 leaves and 32 (i) x 16 (j) of those, a 2048 x 1024-node block; above that the
+// root's map. Leaf first. Measured against other layouts in bench/bench_terrain.cpp.
+constexpr int kLevels = 3;
+constexpr int kLog2[kLevels] = {2, 2, 3};
+constexpr int kIBits[kLevels] = {3, 3, 5};
+
+template <class T>
+using PlaneTree = typename openvdb::tree::Tree4<T, kLog2[2], kLog2[1], kLog2[0]>::Type;
+template <class T>
+using PlaneGrid = openvdb::Grid<PlaneTree<T>>;
+
+constexpr int kLeafIBits = kIBits[0], kLeafJBits = 3 * kLog2[0] - kIBits[0];
+constexpr std::int64_t kLeafI = std::int64_t(1) << kLeafIBits, kLeafJ = std::int64_t(1) << kLeafJBits;
+static_assert(PlaneTree<std::int32_t>::LeafNodeType::SIZE == std::size_t(kLeafI * kLeafJ));
+
 openvdb::Coord voxel(std::int64_t i, std::int64_t j) {
-  return openvdb::Coord(openvdb::Int32(j >> 3), openvdb::Int32(i), openvdb::Int32(j & 7));
+  std::uint32_t x = 0, y = 0, z = 0;
+  int s = 0, si = 0, sj = 0;
+  for (int k = 0; k < kLevels; ++k) {  // constant trip count: unrolled
+    const int L = kLog2[k], a = kIBits[k], b = 3 * L - a;
+    const std::uint32_t mask = (1u << L) - 1u;
+    const std::uint32_t local = (std::uint32_t((j >> sj) & ((std::int64_t(1) << b) - 1)) << a) |
+                                std::uint32_t((i >> si) & ((std::int64_t(1) << a) - 1));
+    // InternalNode/LeafNode::coordToOffset read the index as (x << 2L) | (y << L) | z.
+    z |= (local & mask) << s;
+    y |= ((local >> L) & mask) << s;
+    x |= (local >> (2 * L)) << s;
+    s += L;
+    si += a;
+    sj += b;
+  }
+  x |= std::uint32_t(i >> si) << s;  // arithmetic shifts: negative indices work too
+  y |= std::uint32_t(j >> sj) << s;
+  return openvdb::Coord(openvdb::Int32(x), openvdb::Int32(y), openvdb::Int32(z));
+}
+
+// The inverse of voxel().
+void node(const openvdb::Coord& c, std::int64_t& i, std::int64_t& j) {
+  const std::uint32_t x = std::uint32_t(c.x()), y = std::uint32_t(c.y()), z = std::uint32_t(c.z());
+  i = j = 0;
+  int s = 0, si = 0, sj = 0;
+  for (int k = 0; k < kLevels; ++k) {
+    const int L = kLog2[k], a = kIBits[k], b = 3 * L - a;
+    const std::uint32_t mask = (1u << L) - 1u;
+    const std::uint32_t local = (((x >> s) & mask) << (2 * L)) | (((y >> s) & mask) << L) | ((z >> s) & mask);
+    i |= std::int64_t(local & ((1u << a) - 1u)) << si;
+    j |= std::int64_t(local >> a) << sj;
+    s += L;
+    si += a;
+    sj += b;
+  }
+  i |= std::int64_t(c.x() >> s) * (std::int64_t(1) << si);
+  j |= std::int64_t(c.y() >> s) * (std::int64_t(1) << sj);
 }
 
 void initialiseOnce() {
@@ -23,16 +78,20 @@ void initialiseOnce() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-}  // namespace
-
-struct HeightField::Impl {
-  openvdb::Int32Grid::Ptr grid;
+// A grid with the write accessor kept between calls: a step writes nodes next to each
+// other, so most writes find their leaf in the accessor's cache.
+template <class T>
+struct Store {
+  typename PlaneGrid<T>::Ptr grid;  // declared first: the accessor detaches before the tree goes
+  openvdb::tree::ValueAccessor<PlaneTree<T>> write;
+  Store() : grid((initialiseOnce(), PlaneGrid<T>::create(T(0)))), write(grid->tree()) {}
 };
 
-HeightField::HeightField() : impl_(std::make_unique<Impl>()) {
-  initialiseOnce();
-  impl_->grid = openvdb::Int32Grid::create(0);
-}
+}  // namespace
+
+struct HeightField::Impl : Store<std::int32_t> {};
+
+HeightField::HeightField() : impl_(std::make_unique<Impl>()) {}
 HeightField::~HeightField() = default;
 HeightField::HeightField(HeightField&&) noexcept = default;
 HeightField& HeightField::operator=(HeightField&&) noexcept = default;
@@ -42,15 +101,34 @@ std::int32_t HeightField::offset(std::int64_t i, std::int64_t j) const {
 }
 
 void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) {
-  impl_->grid->tree().setValueOn(voxel(i, j), units);
+  impl_->write.setValueOn(voxel(i, j), units);
 }
 
 void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const {
-  auto acc = impl_->grid->getConstAccessor();
-  // j is the contiguous direction inside a leaf: walk it innermost.
-  for (int li = 0; li < nx; ++li)
-    for (int lj = 0; lj < ny; ++lj)
-      units[std::size_t(lj) * std::size_t(nx) + std::size_t(li)] = acc.getValue(voxel(i0 + li, j0 + lj));
+  using Tree = PlaneTree<std::int32_t>;
+  // Not registered with the tree (IsSafe = false): this call's own, and the tree is not
+  // written while it reads.
+  openvdb::tree::ValueAccessor<const Tree, false> acc(impl_->grid->constTree());
+  // One lookup per 8 x 8 leaf the window overlaps, then rows straight from its buffer.
+  for (std::int64_t bj = j0 & ~(kLeafJ - 1); bj < j0 + ny; bj += kLeafJ) {
+    const std::int64_t ja = std::max(bj, j0), jb = std::min(bj + kLeafJ, j0 + std::int64_t(ny));
+    for (std::int64_t bi = i0 & ~(kLeafI - 1); bi < i0 + nx; bi += kLeafI) {
+      const std::int64_t ia = std::max(bi, i0), ib = std::min(bi + kLeafI, i0 + std::int64_t(nx));
+      const openvdb::Coord c = voxel(bi, bj);
+      const Tree::LeafNodeType* leaf = acc.probeConstLeaf(c);
+      if (!leaf) {  // no leaf: one tile (or the background) value covers the whole patch
+        const std::int64_t v = acc.getValue(c);
+        for (std::int64_t j = ja; j < jb; ++j) std::fill(units + (j - j0) * nx + (ia - i0), units + (j - j0) * nx + (ib - i0), v);
+        continue;
+      }
+      const std::int32_t* data = leaf->buffer().data();
+      for (std::int64_t j = ja; j < jb; ++j) {
+        const std::int32_t* src = data + ((j - bj) << kLeafIBits);
+        std::int64_t* dst = units + (j - j0) * nx;
+        for (std::int64_t i = ia; i < ib; ++i) dst[i - i0] = src[i - bi];
+      }
+    }
+  }
 }
 
 std::int32_t HeightField::toUnits(double metres) {
@@ -64,10 +142,14 @@ std::uint64_t HeightField::touchedNodes() const { return impl_->grid->activeVoxe
 std::uint64_t HeightField::memoryBytes() const { return impl_->grid->memUsage(); }
 
 void HeightField::visit(const std::function<void(std::int64_t, std::int64_t, std::int32_t)>& f) const {
-  for (auto it = impl_->grid->cbeginValueOn(); it; ++it) {
-    if (!it.isVoxelValue()) continue;  // setOffset only ever writes single voxels
-    const openvdb::Coord c = it.getCoord();
-    f(std::int64_t(c.y()), (std::int64_t(c.x()) << 3) | std::int64_t(c.z() & 7), *it);
+  // setOffset only ever writes single voxels, so every stored node is in a leaf.
+  for (auto leaf = impl_->grid->constTree().cbeginLeaf(); leaf; ++leaf) {
+    std::int64_t bi, bj;
+    node(leaf->origin(), bi, bj);
+    for (auto v = leaf->cbeginValueOn(); v; ++v) {
+      const std::int64_t n = std::int64_t(v.pos());
+      f(bi + (n & (kLeafI - 1)), bj + (n >> kLeafIBits), *v);
+    }
   }
 }
 
@@ -76,5 +158,51 @@ std::int64_t HeightField::sumUnits() const {
   for (auto it = impl_->grid->cbeginValueOn(); it; ++it) s += std::int64_t(*it) * std::int64_t(it.getVoxelCount());
   return s;
 }
+
+// ---------------------------------------------------------------- NodeGrid
+
+template <class T>
+struct NodeGrid<T>::Impl : Store<T> {};
+
+template <class T>
+NodeGrid<T>::NodeGrid() = default;
+template <class T>
+NodeGrid<T>::~NodeGrid() = default;
+template <class T>
+NodeGrid<T>::NodeGrid(NodeGrid&&) noexcept = default;
+template <class T>
+NodeGrid<T>& NodeGrid<T>::operator=(NodeGrid&&) noexcept = default;
+
+template <class T>
+T NodeGrid<T>::get(std::int64_t i, std::int64_t j) const {
+  return impl_ ? impl_->grid->tree().getValue(voxel(i, j)) : T(0);
+}
+
+template <class T>
+void NodeGrid<T>::set(std::int64_t i, std::int64_t j, T value) {
+  if (!impl_) impl_ = std::make_unique<Impl>();
+  impl_->write.setValueOn(voxel(i, j), value);
+}
+
+template <class T>
+T NodeGrid<T>::add(std::int64_t i, std::int64_t j, T delta) {
+  if (!impl_) impl_ = std::make_unique<Impl>();
+  const openvdb::Coord c = voxel(i, j);
+  const T v = impl_->write.getValue(c) + delta;
+  impl_->write.setValueOn(c, v);
+  return v;
+}
+
+template <class T>
+std::uint64_t NodeGrid<T>::touchedNodes() const {
+  return impl_ ? impl_->grid->activeVoxelCount() : 0;
+}
+template <class T>
+std::uint64_t NodeGrid<T>::memoryBytes() const {
+  return impl_ ? impl_->grid->memUsage() : 0;
+}
+
+template class NodeGrid<std::int32_t>;
+template class NodeGrid<std::int64_t>;
 
 }  // namespace scm

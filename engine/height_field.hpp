@@ -17,11 +17,13 @@ class HeightField {
   HeightField(HeightField&&) noexcept;
   HeightField& operator=(HeightField&&) noexcept;
 
-  // Offsets in fixed-point units at global node (i, j).
+  // Offsets in fixed-point units at global node (i, j). offset() is safe from several
+  // threads at once; setOffset() from one thread, with no reader running.
   std::int32_t offset(std::int64_t i, std::int64_t j) const;
   void setOffset(std::int64_t i, std::int64_t j, std::int32_t units);
 
-  // Reads a row-major window of offsets [units] starting at (i0, j0).
+  // Reads a row-major window of offsets [units] starting at (i0, j0): units[lj * nx + li].
+  // Safe from several threads at once (each call reads through its own accessor).
   void readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const;
 
   static std::int32_t toUnits(double metres);  // rounds; throws past the +-21 m range
@@ -43,5 +45,33 @@ class HeightField {
   void visit(const std::function<void(std::int64_t, std::int64_t, std::int32_t)>& f) const;
   std::unique_ptr<Impl> impl_;
 };
+
+// Per-node integers (T = std::int32_t or std::int64_t) in HeightField's sparse 2-D layout,
+// for other per-node state (the rut ledger): memory follows the nodes written, untouched
+// nodes read 0. The tree is made on the first write, so an unused NodeGrid costs nothing
+// but a null pointer. get() is safe from several threads; set() and add() from one.
+template <class T>
+class NodeGrid {
+ public:
+  NodeGrid();
+  ~NodeGrid();
+  NodeGrid(NodeGrid&&) noexcept;
+  NodeGrid& operator=(NodeGrid&&) noexcept;
+
+  T get(std::int64_t i, std::int64_t j) const;
+  void set(std::int64_t i, std::int64_t j, T value);
+  T add(std::int64_t i, std::int64_t j, T delta);  // returns the new value
+
+  std::uint64_t touchedNodes() const;  // nodes written
+  std::uint64_t memoryBytes() const;   // 0 until the first write
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class NodeGrid<std::int32_t>;
+extern template class NodeGrid<std::int64_t>;
 
 }  // namespace scm
