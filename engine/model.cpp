@@ -28,23 +28,22 @@ void World::addBody(Body b) {
 }
 
 void RutLedger::added(std::int64_t i, std::int64_t j, std::int64_t units) {
-  pending[key(i, j)] += units;
-  const auto it = owner.find(key(i, j));
-  if (it == owner.end()) return;
-  refillOnto[it->second] += units;
-  refillStep[it->second] += units;
+  pending.add(i, j, units);
+  const std::int32_t o = owner.get(i, j);
+  if (o == 0) return;
+  refillOnto[std::size_t(o - 1)] += units;
+  refillStep[std::size_t(o - 1)] += units;
 }
 
 void RutLedger::lowered(std::size_t body, std::int64_t i, std::int64_t j, std::int64_t units) {
-  const std::uint64_t k = key(i, j);
-  const auto p = pending.find(k);
-  if (p != pending.end() && p->second > 0) {
-    const std::int64_t refill = std::min(units, p->second);  // the rest was never pressed before
-    p->second -= refill;
+  const std::int64_t p = pending.get(i, j);
+  if (p > 0) {
+    const std::int64_t refill = std::min(units, p);  // the rest was never pressed before
+    pending.set(i, j, p - refill);
     removedFromRuts[body] += refill;
     removedStep[body] += refill;
   }
-  owner[k] = std::uint32_t(body);
+  owner.set(i, j, std::int32_t(body + 1));
 }
 
 }  // namespace scm

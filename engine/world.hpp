@@ -2,7 +2,6 @@
 // The mutable half of a simulation (MuJoCo's mjData): the touched soil, the bodies' poses
 // and twists, per-body scratch reused every step, and what the last step measured.
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "engine/body.hpp"
@@ -67,19 +66,18 @@ struct ErosionState {
 // Multi-pass bookkeeping: which body last lowered each node, the soil added (deposited or
 // eroded) onto each node since it was last lowered, and so how much of what each body
 // removes is such refill rather than soil no body had pressed before. Only kept when
-// ModelOptions::soil.trackRuts is on.
+// ModelOptions::soil.trackRuts is on; the per-node state lives in two NodeGrids (the
+// terrain's sparse layout), so it follows the touched area and costs nothing when off.
 struct RutLedger {
-  std::unordered_map<std::uint64_t, std::uint32_t> owner;   // node key -> body that last lowered it
-  std::unordered_map<std::uint64_t, std::int64_t> pending;  // node key -> units added since
+  NodeGrid<std::int32_t> owner;    // node -> 1 + the body that last lowered it (0: none yet)
+  NodeGrid<std::int64_t> pending;  // node -> units added since it was last lowered
   std::vector<std::int64_t> refillOnto;       // per body: net units added onto nodes it lowered last
   std::vector<std::int64_t> removedFromRuts;  // per body: units it removed that were refill
   std::vector<std::int64_t> refillStep, removedStep;  // the same, this step only
 
-  static std::uint64_t key(std::int64_t i, std::int64_t j) {
-    return (std::uint64_t(std::uint32_t(i)) << 32) | std::uint64_t(std::uint32_t(j));
-  }
   void added(std::int64_t i, std::int64_t j, std::int64_t units);  // deposition or erosion
   void lowered(std::size_t body, std::int64_t i, std::int64_t j, std::int64_t units);
+  std::uint64_t memoryBytes() const { return owner.memoryBytes() + pending.memoryBytes(); }
 };
 
 struct World {
