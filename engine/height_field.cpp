@@ -78,13 +78,41 @@ void initialiseOnce() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-// A grid with the write accessor kept between calls: a step writes nodes next to each
-// other, so most writes find their leaf in the accessor's cache.
+// A grid and what writing to it keeps between calls: a step writes nodes next to each
+// other, so most writes land in the leaf written last (no voxel() and no tree descent for
+// those), and the accessor finds the next one from the internal nodes it has cached.
+// Leaves are never removed (nothing prunes the tree), so the leaf pointer stays valid.
 template <class T>
 struct Store {
+  using Tree = PlaneTree<T>;
+  using Leaf = typename Tree::LeafNodeType;
   typename PlaneGrid<T>::Ptr grid;  // declared first: the accessor detaches before the tree goes
-  openvdb::tree::ValueAccessor<PlaneTree<T>> write;
+  openvdb::tree::ValueAccessor<Tree> write;
+  Leaf* leaf = nullptr;             // the leaf written last, origin node (leafI, leafJ)
+  std::int64_t leafI = 0, leafJ = 0;
+
   Store() : grid((initialiseOnce(), PlaneGrid<T>::create(T(0)))), write(grid->tree()) {}
+
+  // The offset of node (i, j) in its leaf's buffer, that leaf made current (and created).
+  openvdb::Index touch(std::int64_t i, std::int64_t j) {
+    const std::int64_t oi = i & ~(kLeafI - 1), oj = j & ~(kLeafJ - 1);
+    if (!leaf || oi != leafI || oj != leafJ) {
+      leaf = write.touchLeaf(voxel(oi, oj));
+      leafI = oi;
+      leafJ = oj;
+    }
+    return openvdb::Index(((j - oj) << kLeafIBits) | (i - oi));
+  }
+  void set(std::int64_t i, std::int64_t j, T v) {
+    const openvdb::Index n = touch(i, j);
+    leaf->setValueOn(n, v);
+  }
+  T add(std::int64_t i, std::int64_t j, T delta) {
+    const openvdb::Index n = touch(i, j);
+    const T v = leaf->getValue(n) + delta;
+    leaf->setValueOn(n, v);
+    return v;
+  }
 };
 
 }  // namespace
@@ -100,9 +128,7 @@ std::int32_t HeightField::offset(std::int64_t i, std::int64_t j) const {
   return impl_->grid->tree().getValue(voxel(i, j));
 }
 
-void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) {
-  impl_->write.setValueOn(voxel(i, j), units);
-}
+void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) { impl_->set(i, j, units); }
 
 void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const {
   using Tree = PlaneTree<std::int32_t>;
@@ -181,16 +207,13 @@ T NodeGrid<T>::get(std::int64_t i, std::int64_t j) const {
 template <class T>
 void NodeGrid<T>::set(std::int64_t i, std::int64_t j, T value) {
   if (!impl_) impl_ = std::make_unique<Impl>();
-  impl_->write.setValueOn(voxel(i, j), value);
+  impl_->set(i, j, value);
 }
 
 template <class T>
 T NodeGrid<T>::add(std::int64_t i, std::int64_t j, T delta) {
   if (!impl_) impl_ = std::make_unique<Impl>();
-  const openvdb::Coord c = voxel(i, j);
-  const T v = impl_->write.getValue(c) + delta;
-  impl_->write.setValueOn(c, v);
-  return v;
+  return impl_->add(i, j, delta);
 }
 
 template <class T>
