@@ -19,6 +19,8 @@
 // dimension) are a bits of i and 3 L - a bits of j, child index = (j bits << a) | i bits, so
 // every node's table is a dense 2-D array of its children and a leaf's buffer is a
 // row-major 2-D patch with i contiguous.
+// The candidates' access functions are kept out of line, as HeightField's are (another
+// translation unit), so that callgrind counts them per call alike.
 #include <benchmark/benchmark.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tree/ValueAccessor.h>
@@ -94,22 +96,32 @@ class Field {
   using LeafT = typename TreeT::LeafNodeType;
 
   Field() : grid_(GridT::create(0)), acc_(grid_->tree()) {}
-  void set(std::int64_t i, std::int64_t j, std::int32_t v) { acc_.setValueOn(Map::voxel(i, j), v); }
-  void setUncached(std::int64_t i, std::int64_t j, std::int32_t v) {
+  [[gnu::noinline]] void set(std::int64_t i, std::int64_t j, std::int32_t v) { acc_.setValueOn(Map::voxel(i, j), v); }
+  [[gnu::noinline]] void setUncached(std::int64_t i, std::int64_t j, std::int32_t v) {
     grid_->tree().setValueOn(Map::voxel(i, j), v);
+  }
+  // The leaf written last kept: no voxel() and no tree descent while writes stay in it.
+  [[gnu::noinline]] void setInLeaf(std::int64_t i, std::int64_t j, std::int32_t v) {
+    const std::int64_t oi = i & ~(Map::kLeafI - 1), oj = j & ~(Map::kLeafJ - 1);
+    if (!leaf_ || oi != leafI_ || oj != leafJ_) {
+      leaf_ = acc_.touchLeaf(Map::voxel(oi, oj));
+      leafI_ = oi;
+      leafJ_ = oj;
+    }
+    leaf_->setValueOn(Map::leafOffset(unsigned(i - oi), unsigned(j - oj)), v);
   }
   std::uint64_t bytes() const { return grid_->memUsage(); }
   std::uint64_t nodes() const { return grid_->activeVoxelCount(); }
 
   // The legacy readWindow: one accessor lookup per node, j innermost.
-  void readVoxels(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* out) const {
+  [[gnu::noinline]] void readVoxels(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* out) const {
     auto a = grid_->getConstAccessor();
     for (int li = 0; li < nx; ++li)
       for (int lj = 0; lj < ny; ++lj)
         out[std::size_t(lj) * std::size_t(nx) + std::size_t(li)] = a.getValue(Map::voxel(i0 + li, j0 + lj));
   }
   // One leaf lookup per leaf the window overlaps, then the leaf's buffer directly.
-  void readLeaves(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* out) const {
+  [[gnu::noinline]] void readLeaves(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* out) const {
     openvdb::tree::ValueAccessor<const TreeT, false> a(grid_->constTree());
     const std::int64_t I = Map::kLeafI, J = Map::kLeafJ;
     for (std::int64_t bj = j0 & ~(J - 1); bj < j0 + ny; bj += J) {
@@ -131,6 +143,8 @@ class Field {
  private:
   typename GridT::Ptr grid_;
   openvdb::tree::ValueAccessor<TreeT> acc_;
+  LeafT* leaf_ = nullptr;
+  std::int64_t leafI_ = 0, leafJ_ = 0;
 };
 
 using Legacy = Field<openvdb::Int32Tree, LegacyMap>;
@@ -329,7 +343,8 @@ void BM_TerrainReadWindow(benchmark::State& state) {
     }
     for (const auto& [i0, j0] : lw.corners) {  // the same sum from every layout and method
       if constexpr (std::is_same_v<FieldT, HeightField>) f.readWindow(i0, j0, nx, ny, out.data());
-      else f.readVoxels(i0, j0, nx, ny, out.data());
+      else if (method == 0) f.readVoxels(i0, j0, nx, ny, out.data());
+      else f.readLeaves(i0, j0, nx, ny, out.data());
       for (auto v : out) check += v;
     }
   });
@@ -339,28 +354,36 @@ void BM_TerrainReadWindow(benchmark::State& state) {
   state.counters["nodes/s"] = rate(state, double(nx) * double(ny));
 }
 
+// One window's writes, out of line so that callgrind can count them alone
+// (--toggle-collect='*writeWindow*').
+template <class FieldT>
+[[gnu::noinline]] void writeWindow(FieldT& f, int method, std::int64_t i0, std::int64_t j0, int nx, int ny,
+                                   std::int32_t v) {
+  for (int lj = 0; lj < ny; ++lj)
+    for (int li = 0; li < nx; ++li) {
+      if constexpr (std::is_same_v<FieldT, HeightField>) f.setOffset(i0 + li, j0 + lj, v);
+      else if (method == 0) f.setUncached(i0 + li, j0 + lj, v);
+      else if (method == 1) f.set(i0 + li, j0 + lj, v);
+      else f.setInLeaf(i0 + li, j0 + lj, v);
+    }
+}
+
 // setOffset over a 30 x 14 window of nodes that already hold values (what displacement and
 // erosion write back), at windows along the lanes. `method` 0: tree.setValueOn per node
-// (legacy setOffset), 1: through one cached accessor; layout 8 is the engine's.
+// (legacy setOffset), 1: through one kept accessor, 2: into the leaf written last while the
+// node is in it (else through the accessor); layout 8 is the engine's.
 void BM_TerrainSetOffset(benchmark::State& state) {
   const int layout = int(state.range(0)), method = int(state.range(1));
   const int nx = 30, ny = 14;
   const LaneWindows lw(nx, ny);
   OtherLoad load;
   withLayout(layout, [&](auto& f) {
-    using FieldT = std::remove_reference_t<decltype(f)>;
     for (std::size_t k = 0; k < lw.nodes.size(); ++k) put(f, lw.nodes[k].first, lw.nodes[k].second, lw.values[k]);
     std::size_t c = 0;
     std::int32_t v = 0;
     for (auto _ : state) {
       const auto [i0, j0] = lw.corners[c++ & 255];
-      ++v;
-      for (int lj = 0; lj < ny; ++lj)
-        for (int li = 0; li < nx; ++li) {
-          if constexpr (std::is_same_v<FieldT, HeightField>) f.setOffset(i0 + li, j0 + lj, v);
-          else if (method == 0) f.setUncached(i0 + li, j0 + lj, v);
-          else f.set(i0 + li, j0 + lj, v);
-        }
+      writeWindow(f, method, i0, j0, nx, ny, ++v);
     }
   });
   load.report(state);
@@ -379,9 +402,9 @@ void windowArgs(benchmark::internal::Benchmark* b) {
   }
 }
 void setArgs(benchmark::internal::Benchmark* b) {
-  for (int layout : {0, 2, 4, 6})
-    for (int method : {0, 1}) b->Args({layout, method});
-  b->Args({kEngine, 1});
+  for (int layout = 0; layout < kEngine; ++layout)
+    for (int method : {0, 1, 2}) b->Args({layout, method});
+  b->Args({kEngine, 2});
 }
 
 BENCHMARK(BM_TerrainMemory)->Apply(memoryArgs)->ArgNames({"layout", "set"})->Iterations(3)->UseRealTime();
