@@ -95,7 +95,7 @@ TEST(Terrain, TenKilometresAtOneCentimetreCostsWhatTheProbeTouches) {
   const std::uint64_t touched = world.soil.touchedNodes();
   const double perNode = double(world.soil.memoryBytes()) / double(touched);
   std::printf("10 km terrain: %llu touched nodes (disc %.0f), tree %llu bytes = %.0f bytes per touched node "
-              "(VDB's fixed internal-node tables dominate at this size), RSS growth %.2f MiB\n",
+              "(leaf edges and internal-node tables dominate at this size), RSS growth %.2f MiB\n",
               (unsigned long long)touched, expectedNodes, (unsigned long long)world.soil.memoryBytes(), perNode,
               double(rssAfter - std::min(rssAfter, rssBefore)) / (1 << 20));
   RecordProperty("touched_nodes", std::to_string(touched));
