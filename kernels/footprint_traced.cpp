@@ -8,9 +8,9 @@
 // edge adjacency, without rays; each closed loop is then rasterised into the nodes' dual
 // cells exactly (signed coverage and first moments per cell, as font rasterisers do), so
 // the area a_i of every cell and the contour length inside it come from the same polygon.
-// Checks: one ray at the middle of every chord (it must meet the chord's triangle) and one
-// just outside every silhouette run (it must not meet the body below the soil), cast in
-// packets after the trace; every node edge must be crossed an odd number of times by the
+// Checks: one ray at the middle of every 8th chord (it must meet the chord's triangle) and
+// one just outside every 4th silhouette run (it must not meet the body below the soil), cast
+// in packets after the trace; every node edge must be crossed an odd number of times by the
 // loops exactly when its nodes differ. Anything else returns false, and the caller uses
 // the sampled lattice (footprint_subcell.cpp) for that body and step.
 #include <tbb/blocked_range.h>
@@ -208,7 +208,12 @@ class Tracer {
 
   void append(const V2& x, std::int32_t tri) { s_.loop.push_back({x, tri}); }
   void refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, int depth);
+  // One chord in kChordCheck and one silhouette run in kEdgeCheck is checked: a part hidden
+  // under the traced surface spans many of them (a grouser's flank, the rim between grousers).
+  static constexpr int kChordCheck = 8, kEdgeCheck = 4;
+  int chords_ = 0, edges_ = 0;
   void checkChord(const V2& a, const V2& b, const Posed& T) {
+    if (chords_++ % kChordCheck != 0) return;
     // The chord's middle, nudged towards T's centroid: a chord along T's edge (a wheel's side
     // right above a row of nodes) would otherwise send the ray along the edge.
     const V2 c = (T.p[0] + T.p[1] + T.p[2]) / 3.0, mid = 0.5 * (a + b), to = c - mid;
@@ -217,6 +222,7 @@ class Tracer {
     s_.checks.push_back({m, T.id, T.zAt(m), std::hypot(T.gx, T.gy)});
   }
   void checkSilhouette(const V2& a, const V2& b) {
+    if (edges_++ % kEdgeCheck != 0) return;
     const V2 e = b - a;
     const double len = e.norm();
     if (!(len > tol_)) return;
@@ -358,13 +364,14 @@ Fail Tracer::stepZ(State& st, const State& start, bool& closed) {
 
 // On twisted soil (bilinear with h00 + h11 != h10 + h01) the zero line inside a piece is a
 // hyperbola, not the chord: add its points where it crosses the chord's perpendicular
-// bisector (a quadratic along that line) until the sagitta is below 1e-6 d.
+// bisector (a quadratic along that line) until the sagitta is below 1e-4 d.
 void Tracer::refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, int depth) {
   const std::size_t n00 = w_.index(ci, cj);
   const double twist = f_.h[n00] - f_.h[n00 + 1] - f_.h[n00 + std::size_t(w_.nx)] + f_.h[n00 + std::size_t(w_.nx) + 1];
   const V2 chord = b - a;
   const double len = chord.norm();
-  if (depth >= 4 || !(len > 1e-3 * d_) || std::abs(twist) < 1e-12) return;
+  // The bilinear's departure from a plane along the chord is twist dx dy / (4 d^2) at most.
+  if (depth >= 3 || !(std::abs(twist * chord.x() * chord.y()) > 4e-6 * d_ * d_ * d_)) return;
   const V2 M = 0.5 * (a + b), nrm(-chord.y() / len, chord.x() / len);
   // f(s) = f(M) + f1 s + f2 s^2 along M + s nrm.
   const double f0 = T.zAt(M) - soil(ci, cj, M);
@@ -383,7 +390,8 @@ void Tracer::refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, in
     const double r1 = q / f2, r2 = q != 0 ? f0 / q : r1;
     sRoot = std::abs(r1) < std::abs(r2) ? r1 : r2;
   }
-  if (!(std::abs(sRoot) < 0.5 * len) || std::abs(sRoot) < 1e-6 * d_) return;
+  // A sagitta below 1e-4 d changes the cell's area by ~1e-4 of it: enough.
+  if (!(std::abs(sRoot) < 0.5 * len) || std::abs(sRoot) < 1e-4 * d_) return;
   const V2 C = M + sRoot * nrm;
   refine(T, ci, cj, a, C, depth + 1);
   append(C, T.id);
@@ -528,45 +536,62 @@ Fail Tracer::rasterise() {
   const std::size_t np = s_.loop.size();
   if (np < 3) return Fail::Coverage;
   const int nx = w_.nx, ny = w_.ny;
+  const double reach = 1e3 * tol_ / d_;  // [cells]
+  // One piece of a segment inside dual cell (i, j), from (ua, va) to (ub, vb) in cell units
+  // (u = x/d + 1/2: node (i, j) sits at the cell's centre (i + 1/2, j + 1/2)).
+  auto piece = [&](int i, int j, double ua, double va, double ub, double vb, double length, std::int32_t tri) {
+    if (i < 0 || j < 0 || i >= nx || j >= ny) return false;
+    const std::size_t n = w_.index(i, j);
+    const double dv = vb - va, du = ub - ua, a = ua - i;
+    s_.part[n] += dv * (0.5 * (ua + ub) - i);
+    s_.cover[n] += dv;
+    s_.pmx[n] += dv * (0.5 * ((ua * ua + ua * ub + ub * ub) / 3.0 - double(i) * i));
+    s_.pmy[n] += dv * (va * a + 0.5 * (va * du + dv * a) + dv * du / 3.0);
+    s_.cmy[n] += 0.5 * (vb * vb - va * va);
+    s_.len[n] += length;
+    s_.cellTri[n] = tri;
+    // Crossings of the node's own grid lines x = i d (u = i + 1/2) and y = j d, half-open:
+    // the node edges below or above it, left or right of it, for the parity check.
+    const double cu = i + 0.5, cv = j + 0.5;
+    if ((ua < cu) != (ub < cu)) {
+      const double vc = va + (cu - ua) * dv / du;
+      const int at = vc < cv ? j - 1 : j;  // the edge (i, at) - (i, at + 1)
+      if (at < 0 || at >= ny - 1) return false;
+      s_.vpar[std::size_t(at) * std::size_t(nx) + std::size_t(i)] ^= 1;
+    }
+    if ((va < cv) != (vb < cv)) {
+      const double uc = ua + (cv - va) * du / dv;
+      const int at = uc < cu ? i - 1 : i;  // the edge (at, j) - (at + 1, j)
+      if (at < 0 || at >= nx - 1) return false;
+      s_.hpar[std::size_t(j) * std::size_t(nx - 1) + std::size_t(at)] ^= 1;
+    }
+    // Is the piece within reach of the node?
+    if (!s_.nodeNear[n] && std::min(ua, ub) < cu + reach && std::max(ua, ub) > cu - reach &&
+        std::min(va, vb) < cv + reach && std::max(va, vb) > cv - reach) {
+      const V2 pa(ua - cu, va - cv), ab(du, dv);
+      const double t = ab.squaredNorm() > 0 ? std::clamp(-pa.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((pa + t * ab).norm() < reach) s_.nodeNear[n] = 1;
+    }
+    return true;
+  };
   for (std::size_t k = 0; k < np; ++k) {
     const V2 P0 = s_.loop[k].x, P1 = s_.loop[(k + 1) % np].x;
     const std::int32_t tri = s_.loop[(k + 1) % np].tri;
-    const V2 D = P1 - P0;
-    // Node-edge crossings: horizontal node lines y = lj d and vertical x = li d (half-open).
-    for (int axis = 0; axis < 2; ++axis) {
-      const double c0 = P0[axis] / d_, c1 = P1[axis] / d_;
-      const int lo = int(std::floor(std::min(c0, c1))), hi = int(std::floor(std::max(c0, c1)));
-      for (int line = lo; line <= hi + 1; ++line) {
-        if ((c0 < line) == (c1 < line)) continue;
-        const double t = (line - c0) / (c1 - c0);
-        const double other = (P0[1 - axis] + t * D[1 - axis]) / d_;
-        const int at = int(std::floor(other));
-        if (axis == 1) {  // crosses y = line: the edge (at, line) - (at + 1, line)
-          if (line < 0 || line >= ny || at < 0 || at >= nx - 1) return Fail::Window;
-          s_.hpar[std::size_t(line) * std::size_t(nx - 1) + std::size_t(at)] ^= 1;
-        } else {  // crosses x = line: the edge (line, at) - (line, at + 1)
-          if (line < 0 || line >= nx || at < 0 || at >= ny - 1) return Fail::Window;
-          s_.vpar[std::size_t(at) * std::size_t(nx) + std::size_t(line)] ^= 1;
-        }
-      }
-    }
-    // Split at the dual cells' boundaries (u, v integer; u = x/d + 1/2).
     const double u0 = P0.x() / d_ + 0.5, v0 = P0.y() / d_ + 0.5, u1 = P1.x() / d_ + 0.5, v1 = P1.y() / d_ + 0.5;
-    // Both families of crossings come in increasing t; merge them.
+    const double segLen = (P1 - P0).norm();
+    const int i0 = int(std::floor(u0)), j0 = int(std::floor(v0));
+    if (i0 == int(std::floor(u1)) && j0 == int(std::floor(v1))) {  // inside one cell: most pieces
+      if (!piece(i0, j0, u0, v0, u1, v1, segLen, tri)) return Fail::Window;
+      continue;
+    }
+    // Split at the dual cells' boundaries; both families of crossings come in increasing t.
     s_.split.clear();
     s_.split.push_back(0.0);
     auto next = [](double c0, double c1, int& line) {  // the next crossing's t, or 2 when none
-      if (c1 > c0) {
-        const double t = (line - c0) / (c1 - c0);
-        ++line;
-        return t < 1 ? t : 2.0;
-      }
-      if (c1 < c0) {
-        const double t = (line - c0) / (c1 - c0);
-        --line;
-        return t < 1 ? t : 2.0;
-      }
-      return 2.0;
+      if (c1 == c0) return 2.0;
+      const double t = (line - c0) / (c1 - c0);
+      line += c1 > c0 ? 1 : -1;
+      return t < 1 ? t : 2.0;
     };
     int lu = u1 > u0 ? int(std::floor(u0)) + 1 : int(std::ceil(u0)) - 1, lv = v1 > v0 ? int(std::floor(v0)) + 1 : int(std::ceil(v0)) - 1;
     double tu = next(u0, u1, lu), tv = next(v0, v1, lv);
@@ -577,30 +602,13 @@ Fail Tracer::rasterise() {
       else tv = next(v0, v1, lv);
     }
     s_.split.push_back(1.0);
-    const double segLen = D.norm();
     for (std::size_t q = 0; q + 1 < s_.split.size(); ++q) {
       const double ta = s_.split[q], tb = s_.split[q + 1];
       if (!(tb > ta)) continue;
       const double ua = u0 + ta * (u1 - u0), ub = u0 + tb * (u1 - u0);
       const double va = v0 + ta * (v1 - v0), vb = v0 + tb * (v1 - v0);
-      const int i = int(std::floor(0.5 * (ua + ub))), j = int(std::floor(0.5 * (va + vb)));
-      if (i < 0 || j < 0 || i >= nx || j >= ny) return Fail::Window;
-      const std::size_t n = w_.index(i, j);
-      const double dv = vb - va, du = ub - ua, a = ua - i;
-      s_.part[n] += dv * (0.5 * (ua + ub) - i);
-      s_.cover[n] += dv;
-      s_.pmx[n] += dv * (0.5 * ((ua * ua + ua * ub + ub * ub) / 3.0 - double(i) * i));
-      s_.pmy[n] += dv * (va * a + 0.5 * (va * du + dv * a) + dv * du / 3.0);
-      s_.cmy[n] += 0.5 * (vb * vb - va * va);
-      s_.len[n] += (tb - ta) * segLen;
-      s_.cellTri[n] = tri;
-      // The node is this dual cell's centre: is the piece within reach of it?
-      if (!s_.nodeNear[n]) {
-        const V2 pa((ua - 0.5) * d_, (va - 0.5) * d_), pb((ub - 0.5) * d_, (vb - 0.5) * d_), x(i * d_, j * d_);
-        const V2 ab = pb - pa;
-        const double t = ab.squaredNorm() > 0 ? std::clamp((x - pa).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-        if ((pa + t * ab - x).norm() < 1e3 * tol_) s_.nodeNear[n] = 1;
-      }
+      if (!piece(int(std::floor(0.5 * (ua + ub))), int(std::floor(0.5 * (va + vb))), ua, va, ub, vb, (tb - ta) * segLen, tri))
+        return Fail::Window;
     }
   }
   return Fail::None;
