@@ -1,114 +1,491 @@
 #include "kernels/deposition.hpp"
 
+#include <fftw3.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <mutex>
+#include <new>
 
 namespace scm::kernels {
-namespace {
 
-bool isBorder(const Window& w, const std::vector<std::uint8_t>& lowered, int li, int lj) {
-  if (lowered[w.index(li, lj)]) return false;
-  for (int dj = -1; dj <= 1; ++dj)
-    for (int di = -1; di <= 1; ++di) {
-      const int a = li + di, b = lj + dj;
-      if ((di || dj) && a >= 0 && b >= 0 && a < w.nx && b < w.ny && lowered[w.index(a, b)]) return true;
+// ---------------------------------------------------------------------------------------
+// FFT convolution with the kernel 1/|e|^2 over a zero-padded box (the sinkage part of (10)).
+// Plans are made once per padded size with FFTW_ESTIMATE (no timing, so the same plan, and
+// the same numbers, on every run) and executed single-threaded on fftw_malloc'd buffers.
+class DepositionFft {
+ public:
+  struct Size {
+    int px = 0, py = 0;
+    fftw_plan forward = nullptr, backward = nullptr;
+    fftw_complex* kernel = nullptr;  // spectrum of 1/|e|^2, scaled by 1/(px py)
+  };
+
+  ~DepositionFft() {
+    std::lock_guard<std::mutex> lock(planner());
+    for (Size& s : sizes_) release(s);
+    fftw_free(real_);
+    fftw_free(spectrum_);
+  }
+
+  // Grows the buffers and finds (or makes) the plans for a px x py box.
+  const Size& size(int px, int py) {
+    reserve(std::size_t(px) * std::size_t(py), std::size_t(py) * std::size_t(px / 2 + 1));
+    for (const Size& s : sizes_)
+      if (s.px == px && s.py == py) return s;
+    std::lock_guard<std::mutex> lock(planner());
+    if (sizes_.size() >= kMaxSizes) {
+      release(sizes_.front());
+      sizes_.erase(sizes_.begin());
     }
-  return false;
+    Size s;
+    s.px = px;
+    s.py = py;
+    s.forward = fftw_plan_dft_r2c_2d(py, px, real_, spectrum_, FFTW_ESTIMATE);
+    s.backward = fftw_plan_dft_c2r_2d(py, px, spectrum_, real_, FFTW_ESTIMATE);
+    const std::size_t nc = std::size_t(py) * std::size_t(px / 2 + 1);
+    s.kernel = fftw_alloc_complex(nc);
+    if (!s.forward || !s.backward || !s.kernel) throw std::bad_alloc();
+    // The kernel on the periodic box: offsets wrap at half the size. Only offsets up to the
+    // box's data extent (under half the padded size) are ever paired, so the wrap is exact.
+    const double scale = 1.0 / (double(px) * double(py));
+    for (int y = 0; y < py; ++y) {
+      const double ey = y <= py / 2 ? y : y - py;
+      for (int x = 0; x < px; ++x) {
+        const double ex = x <= px / 2 ? x : x - px;
+        const double r2 = ex * ex + ey * ey;
+        real_[std::size_t(y) * px + x] = r2 > 0 ? scale / r2 : 0.0;  // eq (10)
+      }
+    }
+    fftw_execute_dft_r2c(s.forward, real_, spectrum_);
+    std::memcpy(s.kernel, spectrum_, nc * sizeof(fftw_complex));
+    sizes_.push_back(s);
+    return sizes_.back();
+  }
+
+  double* real() { return real_; }
+
+  // real <- real (*) kernel, over the whole box.
+  void convolve(const Size& s) {
+    fftw_execute_dft_r2c(s.forward, real_, spectrum_);
+    const std::size_t nc = std::size_t(s.py) * std::size_t(s.px / 2 + 1);
+    for (std::size_t q = 0; q < nc; ++q) {
+      const double a = spectrum_[q][0], b = spectrum_[q][1];
+      const double c = s.kernel[q][0], d = s.kernel[q][1];
+      spectrum_[q][0] = a * c - b * d;
+      spectrum_[q][1] = a * d + b * c;
+    }
+    fftw_execute_dft_c2r(s.backward, spectrum_, real_);
+  }
+
+ private:
+  static constexpr std::size_t kMaxSizes = 8;
+
+  // FFTW's planner is global and not thread-safe; executing plans is.
+  static std::mutex& planner() {
+    static std::mutex m;
+    return m;
+  }
+  static void release(Size& s) {
+    fftw_destroy_plan(s.forward);
+    fftw_destroy_plan(s.backward);
+    fftw_free(s.kernel);
+  }
+  // Buffers only grow; fftw_malloc keeps the alignment the plans were made for.
+  void reserve(std::size_t nr, std::size_t nc) {
+    if (nr > realSize_) {
+      fftw_free(real_);
+      real_ = fftw_alloc_real(nr);
+      realSize_ = nr;
+    }
+    if (nc > spectrumSize_) {
+      fftw_free(spectrum_);
+      spectrum_ = fftw_alloc_complex(nc);
+      spectrumSize_ = nc;
+    }
+    if (!real_ || !spectrum_) throw std::bad_alloc();
+  }
+
+  std::vector<Size> sizes_;
+  double* real_ = nullptr;
+  fftw_complex* spectrum_ = nullptr;
+  std::size_t realSize_ = 0, spectrumSize_ = 0;
+};
+
+DepositionFftHolder& DepositionFftHolder::operator=(DepositionFftHolder&& o) noexcept {
+  if (this != &o) {
+    delete p_;
+    p_ = o.p_;
+    o.p_ = nullptr;
+  }
+  return *this;
+}
+DepositionFftHolder::~DepositionFftHolder() { delete p_; }
+DepositionFft& DepositionFftHolder::get() {
+  if (!p_) p_ = new DepositionFft();
+  return *p_;
 }
 
-// Splits `units` over weight[offset .. offset + n) by cumulative rounding: the parts sum
-// to `units` exactly.
-void spread(std::int64_t units, const std::vector<double>& weight, std::size_t offset, std::size_t n, double total,
-            std::vector<std::int64_t>& out) {
-  if (units == 0 || !(total > 0)) return;
-  double cumulative = 0.0;
-  std::int64_t given = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    cumulative += weight[offset + k];
-    const std::int64_t upTo = k + 1 == n ? units : std::llround(double(units) * (cumulative / total));
-    out[k] += upTo - given;
-    given = upTo;
+namespace {
+
+// Work per parallel task, in (donor, border) pairs: below this a task costs more than it saves.
+constexpr std::size_t kPairsPerTask = 16384;
+
+// Smallest even n >= m whose prime factors are 2, 3, 5 and 7 (sizes FFTW does fast).
+int fftSize(int m) {
+  for (int n = std::max(2, m + (m & 1));; n += 2) {
+    int q = n;
+    for (int p : {2, 3, 5, 7})
+      while (q % p == 0) q /= p;
+    if (q == 1) return n;
   }
+}
+
+// Cost of the sinkage sums, ns on one core of the development machine (bench/README.md,
+// BM_DepositionPath): direct ~ F B pairs, FFT ~ four transforms of the padded box.
+constexpr double kDirectNsPerPair = 0.55;
+constexpr double kFftNsPerPointLog = 1.0;
+bool fftIsCheaper(std::size_t donors, std::size_t border, int px, int py) {
+  const double p = double(px) * double(py);
+  return kFftNsPerPointLog * p * std::log2(p) < kDirectNsPerPair * double(donors) * double(border);
+}
+
+template <int M>
+inline double cosPower(double c) {
+  if constexpr (M == 1) return c;
+  else if constexpr (M == 3) return c * c * c;
+  else {
+    const double c2 = c * c;
+    return c2 * c2 * c;
+  }
+}
+
+// Groups the donors (scan order, window coordinates from index) into runs along x.
+void makeRuns(const Window& w, const std::uint32_t* idx, std::size_t n, std::vector<DepositionRun>& runs) {
+  runs.clear();
+  for (std::size_t q = 0; q < n; ++q) {
+    const int x = w.li(idx[q]), y = w.lj(idx[q]);
+    if (!runs.empty()) {
+      DepositionRun& r = runs.back();
+      if (r.y == y && r.x + r.len == x) {
+        ++r.len;
+        continue;
+      }
+    }
+    runs.push_back({x, y, 1, int(q)});
+  }
+}
+
+void makeTable(const Window& w, DepositionTable& t) {
+  if (t.tx >= w.nx - 1 && t.ty >= w.ny - 1) return;
+  t.tx = std::max(t.tx, w.nx - 1);
+  t.ty = std::max(t.ty, w.ny - 1);
+  const std::size_t n = std::size_t(2 * t.tx + 1) * std::size_t(2 * t.ty + 1);
+  t.k.assign(n, 0.0);
+  t.px.assign(n, 0.0);
+  t.py.assign(n, 0.0);
+  for (int ey = -t.ty; ey <= t.ty; ++ey)
+    for (int ex = -t.tx; ex <= t.tx; ++ex) {
+      if (!ex && !ey) continue;
+      const double r2 = double(ex) * ex + double(ey) * ey, r = std::sqrt(r2);
+      const std::size_t q = t.index(ex, ey);
+      t.k[q] = 1.0 / r2;  // eq (10): 1/|d|^2, d in grid steps (the spacing cancels)
+      t.px[q] = -ex / r;  // d = border - donor = -e
+      t.py[q] = -ey / r;
+    }
+}
+
+// S_i = sum over border nodes of 1/|d|^2 for the donors of runs [r0, r1).
+void sinkSums(const DepositionScratch& s, std::size_t r0, std::size_t r1, double* sum) {
+  const DepositionTable& t = s.table;
+  const std::size_t nb = s.border.size();
+  for (std::size_t r = r0; r < r1; ++r) {
+    const DepositionRun& run = s.runs[r];
+    double* __restrict out = sum + run.first;
+    for (int j = 0; j < run.len; ++j) out[j] = 0.0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const double* __restrict kp = t.k.data() + t.index(run.x - s.bx[k], run.y - s.by[k]);
+      for (int j = 0; j < run.len; ++j) out[j] += kp[j];
+    }
+  }
+}
+
+// B_i = sum over border nodes of cos^m alpha / |d|^2 (cos alpha > 0, else 0), eq (11).
+template <int M>
+void bullSums(const DepositionScratch& s, std::size_t r0, std::size_t r1, double* sum) {
+  const DepositionTable& t = s.table;
+  const std::size_t nb = s.border.size();
+  for (std::size_t r = r0; r < r1; ++r) {
+    const DepositionRun& run = s.bullRuns[r];
+    double* __restrict out = sum + run.first;
+    const double* __restrict ux = s.ux.data() + run.first;
+    const double* __restrict uy = s.uy.data() + run.first;
+    for (int j = 0; j < run.len; ++j) out[j] = 0.0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
+      const double* __restrict kp = t.k.data() + q;
+      const double* __restrict xp = t.px.data() + q;
+      const double* __restrict yp = t.py.data() + q;
+      for (int j = 0; j < run.len; ++j) {
+        const double c = xp[j] * ux[j] + yp[j] * uy[j];
+        out[j] += cosPower<M>(c > 0.0 ? c : 0.0) * kp[j];
+      }
+    }
+  }
+}
+
+// Sum over donors of coef_i / |d|^2 onto border node k: four lanes in a fixed order, so
+// the result does not depend on how the border nodes are split over threads.
+double sinkDeposit(const DepositionScratch& s, std::size_t k) {
+  const DepositionTable& t = s.table;
+  double total = 0.0;
+  for (const DepositionRun& run : s.runs) {
+    const double* __restrict kp = t.k.data() + t.index(run.x - s.bx[k], run.y - s.by[k]);
+    const double* __restrict c = s.sinkCoef.data() + run.first;
+    double l0 = 0, l1 = 0, l2 = 0, l3 = 0;
+    int j = 0;
+    for (; j + 4 <= run.len; j += 4) {
+      l0 += c[j] * kp[j];
+      l1 += c[j + 1] * kp[j + 1];
+      l2 += c[j + 2] * kp[j + 2];
+      l3 += c[j + 3] * kp[j + 3];
+    }
+    for (; j < run.len; ++j) l0 += c[j] * kp[j];
+    total += (l0 + l1) + (l2 + l3);
+  }
+  return total;
+}
+
+template <int M>
+double bullDeposit(const DepositionScratch& s, std::size_t k) {
+  const DepositionTable& t = s.table;
+  double total = 0.0;
+  for (const DepositionRun& run : s.bullRuns) {
+    const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
+    const double* __restrict kp = t.k.data() + q;
+    const double* __restrict xp = t.px.data() + q;
+    const double* __restrict yp = t.py.data() + q;
+    const double* __restrict ux = s.ux.data() + run.first;
+    const double* __restrict uy = s.uy.data() + run.first;
+    const double* __restrict b = s.bullCoef.data() + run.first;
+    double l[4] = {0, 0, 0, 0};
+    int j = 0;
+    for (; j + 4 <= run.len; j += 4)
+      for (int v = 0; v < 4; ++v) {
+        const double c = xp[j + v] * ux[j + v] + yp[j + v] * uy[j + v];
+        l[v] += b[j + v] * cosPower<M>(c > 0.0 ? c : 0.0) * kp[j + v];
+      }
+    for (; j < run.len; ++j) {
+      const double c = xp[j] * ux[j] + yp[j] * uy[j];
+      l[0] += b[j] * cosPower<M>(c > 0.0 ? c : 0.0) * kp[j];
+    }
+    total += (l[0] + l[1]) + (l[2] + l[3]);
+  }
+  return total;
+}
+
+template <int M>
+void bulldozing(DepositionScratch& s, bool sums) {
+  const std::size_t nb = s.border.size(), nd = s.bullDonor.size();
+  if (nd == 0) return;
+  if (sums) {
+    const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask * s.bullRuns.size() / (nd * nb));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.bullRuns.size(), grain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { bullSums<M>(s, r.begin(), r.end(), s.bullSum.data()); });
+  } else {
+    const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask / nd);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, grain), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) s.real[k] += bullDeposit<M>(s, k);
+    });
+  }
+}
+
+void bulldozing(DepositionScratch& s, int exponent, bool sums) {
+  if (exponent == 1) bulldozing<1>(s, sums);
+  else if (exponent == 3) bulldozing<3>(s, sums);
+  else bulldozing<5>(s, sums);
+}
+
+// Rounds the real deposits to integers summing to `total` exactly: floors, then one more
+// unit to the largest fractional parts (ties to the lower border index).
+void roundConserving(DepositionScratch& s, std::int64_t total) {
+  const std::size_t nb = s.border.size();
+  s.floors.resize(nb);
+  std::int64_t given = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    s.real[k] = std::max(0.0, s.real[k]);  // an FFT's rounding can dip below 0 far from donors
+    s.floors[k] = std::int64_t(std::floor(s.real[k]));
+    given += s.floors[k];
+  }
+  std::int64_t left = total - given;  // in [0, nb] unless the reals were off by whole units
+  if (left > std::int64_t(nb)) {
+    const std::int64_t each = left / std::int64_t(nb);
+    for (std::size_t k = 0; k < nb; ++k) s.floors[k] += each;
+    left -= each * std::int64_t(nb);
+  }
+  for (; left < 0; ++left) --*std::max_element(s.floors.begin(), s.floors.end());
+  if (left == 0) return;
+  s.order.resize(nb);
+  for (std::size_t k = 0; k < nb; ++k) s.order[k] = std::uint32_t(k);
+  const auto larger = [&](std::uint32_t a, std::uint32_t b) {
+    const double fa = s.real[a] - std::floor(s.real[a]), fb = s.real[b] - std::floor(s.real[b]);
+    return fa != fb ? fa > fb : a < b;
+  };
+  std::nth_element(s.order.begin(), s.order.begin() + (left - 1), s.order.end(), larger);
+  for (std::int64_t q = 0; q < left; ++q) ++s.floors[s.order[q]];
+}
+
+// S_i by FFT over the box holding the donors and the border.
+void sinkSumsByFft(const Window& w, DepositionScratch& s, const DepositionFft::Size& size, int x0, int y0) {
+  DepositionFft& f = s.fft.get();
+  double* real = f.real();
+  const std::size_t nb = s.border.size(), nd = s.donors.size();
+  auto at = [&](std::uint32_t n) { return std::size_t(w.lj(n) - y0) * size.px + std::size_t(w.li(n) - x0); };
+  // S_i: the border indicator convolved with 1/|e|^2 (the kernel is even, so correlation is convolution).
+  std::fill(real, real + std::size_t(size.px) * size.py, 0.0);
+  for (std::size_t k = 0; k < nb; ++k) real[at(s.border[k])] = 1.0;
+  f.convolve(size);
+  for (std::size_t q = 0; q < nd; ++q) s.sum[q] = real[at(s.donors[q])];
 }
 
 }  // namespace
 
 std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& lowered,
                               const std::vector<std::uint8_t>& room, const std::vector<std::int64_t>& removed,
-                              const std::vector<Eigen::Vector3d>& normal,
-                              int exponent, DepositionScratch& s, std::vector<std::int64_t>& deposit) {
+                              const std::vector<Eigen::Vector3d>& normal, int exponent, DepositionScratch& s,
+                              std::vector<std::int64_t>& deposit, DepositionPath path) {
   s.border.clear();
   s.donors.clear();
+  s.usedFft = false;
+  const std::size_t n = w.size();
+  // Nodes 8-adjacent to a lowered node; the border nodes are those not lowered themselves.
+  s.near.assign(n, 0);
   std::int64_t total = 0;
   for (int lj = 0; lj < w.ny; ++lj)
     for (int li = 0; li < w.nx; ++li) {
-      const std::size_t n = w.index(li, lj);
-      if (room[n] && isBorder(w, lowered, li, lj)) s.border.push_back(std::uint32_t(n));
-      if (lowered[n] && removed[n] > 0) {
-        s.donors.push_back(std::uint32_t(n));
-        total += removed[n];
+      const std::size_t q = w.index(li, lj);
+      if (!lowered[q]) continue;
+      if (removed[q] > 0) {
+        s.donors.push_back(std::uint32_t(q));
+        total += removed[q];
       }
+      for (int b = std::max(0, lj - 1); b <= std::min(w.ny - 1, lj + 1); ++b)
+        for (int a = std::max(0, li - 1); a <= std::min(w.nx - 1, li + 1); ++a) s.near[w.index(a, b)] = 1;
     }
+  for (std::size_t q = 0; q < n; ++q)
+    if (s.near[q] && !lowered[q] && room[q]) s.border.push_back(std::uint32_t(q));
   if (s.border.empty())  // the body covers the whole border: deposit under it all the same
-    for (int lj = 0; lj < w.ny; ++lj)
-      for (int li = 0; li < w.nx; ++li)
-        if (isBorder(w, lowered, li, lj)) s.border.push_back(std::uint32_t(w.index(li, lj)));
-  const std::size_t nb = s.border.size();
+    for (std::size_t q = 0; q < n; ++q)
+      if (s.near[q] && !lowered[q]) s.border.push_back(std::uint32_t(q));
+  const std::size_t nb = s.border.size(), nd = s.donors.size();
   if (nb == 0 || total == 0) return 0;
-  for (auto& p : s.partial) std::fill(p.begin(), p.end(), 0);
 
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.donors.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::vector<std::int64_t>& acc = s.partial.local();
-    std::vector<double>& wt = s.weights.local();
-    acc.resize(nb, 0);
-    wt.resize(2 * nb);  // sinkage weights, then bulldozing weights
-    double* ws = wt.data();
-    double* wb = wt.data() + nb;
-    for (std::size_t q = r.begin(); q != r.end(); ++q) {
-      const std::size_t i = s.donors[q];
-      const int ii = w.li(i), ij = w.lj(i);
-      const Eigen::Vector3d& nu = normal[i];
-      const double horiz = std::hypot(nu.x(), nu.y());
-      const double cos2beta = std::min(1.0, nu.z() * nu.z() / nu.squaredNorm());  // eq (8)
-      const std::int64_t sink = std::llround(double(removed[i]) * cos2beta);
-      const std::int64_t bull = removed[i] - sink;
-      const bool directed = bull != 0 && horiz > 1e-9;
-      const double ux = directed ? nu.x() / horiz : 0.0, uy = directed ? nu.y() / horiz : 0.0;
-      // (10): w = 1 / |d|^2 (d in grid steps: the spacing cancels); (11): w cos^m alpha
-      // where the border node lies ahead of the face (cos alpha > 0).
-      double sum = 0.0, bsum = 0.0;
-      for (std::size_t k = 0; k < nb; ++k) {
-        const double dx = w.li(s.border[k]) - ii, dy = w.lj(s.border[k]) - ij;
-        const double r2 = dx * dx + dy * dy;
-        ws[k] = 1.0 / r2;
-        sum += ws[k];
-        if (!directed) continue;
-        const double c = (dx * ux + dy * uy) / std::sqrt(r2);
-        double cm = 0.0;
-        if (c > 0) {
-          const double c2 = c * c;
-          cm = exponent == 1 ? c : exponent == 3 ? c * c2 : c * c2 * c2;
-        }
-        wb[k] = cm * ws[k];
-        bsum += wb[k];
-      }
-      spread(sink, wt, 0, nb, sum, acc);
-      if (bull == 0) continue;
-      // With no border node ahead of the face, the bulldozed part spreads like the rest.
-      if (bsum > 0) spread(bull, wt, nb, nb, bsum, acc);
-      else spread(bull, wt, 0, nb, sum, acc);
+  s.bx.resize(nb);
+  s.by.resize(nb);
+  int x0 = w.nx, y0 = w.ny, x1 = -1, y1 = -1;  // box of donors and border
+  for (std::size_t k = 0; k < nb; ++k) {
+    s.bx[k] = w.li(s.border[k]);
+    s.by[k] = w.lj(s.border[k]);
+    x0 = std::min(x0, s.bx[k]), x1 = std::max(x1, s.bx[k]);
+    y0 = std::min(y0, s.by[k]), y1 = std::max(y1, s.by[k]);
+  }
+  // Split of each removal, eq (8): cos^2 beta of it sinks, the rest is bulldozed along the
+  // normal's horizontal part. Without a horizontal direction it all spreads as sinkage.
+  s.sinkCoef.resize(nd);
+  s.sum.resize(nd);
+  s.bullDonor.clear();
+  s.ux.clear();
+  s.uy.clear();
+  s.bullPart.clear();
+  for (std::size_t q = 0; q < nd; ++q) {
+    const std::uint32_t i = s.donors[q];
+    x0 = std::min(x0, w.li(i)), x1 = std::max(x1, w.li(i));
+    y0 = std::min(y0, w.lj(i)), y1 = std::max(y1, w.lj(i));
+    const Eigen::Vector3d& nu = normal[i];
+    const double units = double(removed[i]);
+    const double horiz = std::hypot(nu.x(), nu.y());
+    const double cos2beta = std::min(1.0, nu.z() * nu.z() / nu.squaredNorm());  // eq (8)
+    const double sink = units * cos2beta;
+    s.sinkCoef[q] = units;
+    if (horiz > 1e-9 && sink < units) {
+      s.sinkCoef[q] = sink;
+      s.bullDonor.push_back(std::uint32_t(q));
+      s.ux.push_back(nu.x() / horiz);
+      s.uy.push_back(nu.y() / horiz);
+      s.bullPart.push_back(units - sink);
     }
-  });
-  // Integer sums: the same total whatever the split over threads.
+  }
+  makeTable(w, s.table);
+  makeRuns(w, s.donors.data(), nd, s.runs);
+  {  // the bulldozing donors' runs index their own arrays
+    s.bullRuns.clear();
+    for (std::size_t q = 0; q < s.bullDonor.size(); ++q) {
+      const std::uint32_t i = s.donors[s.bullDonor[q]];
+      const int x = w.li(i), y = w.lj(i);
+      if (!s.bullRuns.empty() && s.bullRuns.back().y == y && s.bullRuns.back().x + s.bullRuns.back().len == x)
+        ++s.bullRuns.back().len;
+      else
+        s.bullRuns.push_back({x, y, 1, int(q)});
+    }
+  }
+  const std::size_t nbull = s.bullDonor.size();
+  s.bullSum.resize(nbull);
+  s.bullCoef.resize(nbull);
+
+  // The direct sums cost ~F B; the FFT four transforms of a box twice the data's extent
+  // (so that the circular convolution is the linear one).
+  const int px = fftSize(2 * (x1 - x0 + 1) - 1), py = fftSize(2 * (y1 - y0 + 1) - 1);
+  const bool fft = path == DepositionPath::Fft || (path == DepositionPath::Automatic && fftIsCheaper(nd, nb, px, py));
+  s.usedFft = fft;
+  const DepositionFft::Size* size = fft ? &s.fft.get().size(px, py) : nullptr;
+
+  // Normalisations S_i (10) and B_i (11).
+  if (fft) {
+    sinkSumsByFft(w, s, *size, x0, y0);
+  } else {
+    const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask * s.runs.size() / (nd * nb));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.runs.size(), grain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { sinkSums(s, r.begin(), r.end(), s.sum.data()); });
+  }
+  bulldozing(s, exponent, true);
+  // Coefficients: part / normalisation. With no border node ahead of the face (B_i = 0),
+  // the bulldozed part spreads like the sinkage part.
+  for (std::size_t q = 0; q < nbull; ++q) {
+    if (s.bullSum[q] > 0) {
+      s.bullCoef[q] = s.bullPart[q] / s.bullSum[q];
+    } else {
+      s.bullCoef[q] = 0.0;
+      s.sinkCoef[s.bullDonor[q]] += s.bullPart[q];
+    }
+  }
+  for (std::size_t q = 0; q < nd; ++q) s.sinkCoef[q] /= s.sum[q];
+
+  // Real deposits per border node.
+  s.real.resize(nb);
+  if (fft) {
+    DepositionFft& f = s.fft.get();
+    double* real = f.real();
+    std::fill(real, real + std::size_t(size->px) * size->py, 0.0);
+    for (std::size_t q = 0; q < nd; ++q)
+      real[std::size_t(w.lj(s.donors[q]) - y0) * size->px + std::size_t(w.li(s.donors[q]) - x0)] = s.sinkCoef[q];
+    f.convolve(*size);
+    for (std::size_t k = 0; k < nb; ++k) s.real[k] = real[std::size_t(s.by[k] - y0) * size->px + std::size_t(s.bx[k] - x0)];
+  } else {
+    const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask / nd);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, grain), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) s.real[k] = sinkDeposit(s, k);
+    });
+  }
+  bulldozing(s, exponent, false);
+
+  roundConserving(s, total);
   std::int64_t given = 0;
-  for (auto& p : s.partial) {
-    for (std::size_t k = 0; k < std::min(p.size(), nb); ++k) {
-      deposit[s.border[k]] += p[k];
-      given += p[k];
-    }
+  for (std::size_t k = 0; k < nb; ++k) {
+    deposit[s.border[k]] += s.floors[k];
+    given += s.floors[k];
   }
   return given;
 }

@@ -3,10 +3,9 @@
 // removed volume is split into a sinkage part (dz cos^2 beta) and a bulldozing part
 // (dz sin^2 beta) and spread over the border nodes (outside the footprint, 8-adjacent to
 // it) with inverse-square weights, the bulldozing part further weighted by cos^m alpha
-// towards the body's normal. Volumes are integer height units over equal cells, split by
-// cumulative rounding, so the deposit equals the removal exactly, on any thread count.
-#include <tbb/enumerable_thread_specific.h>
-
+// towards the body's normal. The parts are accumulated as real numbers per border node and
+// rounded once: floors, then the remainder to the largest fractional parts (ties to the
+// lower border index), so the deposit equals the removal exactly, on any thread count.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
@@ -15,11 +14,66 @@
 
 namespace scm::kernels {
 
+// How the sinkage part's sums over (donor, border) pairs are formed. Both give the same
+// real deposits up to floating-point rounding; Automatic picks the cheaper by size.
+enum class DepositionPath { Automatic, Direct, Fft };
+
+class DepositionFft;  // FFTW plans and buffers (deposition.cpp)
+
+// Owns a DepositionFft. A copy starts empty: plans and buffers are never shared.
+class DepositionFftHolder {
+ public:
+  DepositionFftHolder() = default;
+  DepositionFftHolder(const DepositionFftHolder&) {}
+  DepositionFftHolder(DepositionFftHolder&& o) noexcept : p_(o.p_) { o.p_ = nullptr; }
+  DepositionFftHolder& operator=(const DepositionFftHolder&) { return *this; }
+  DepositionFftHolder& operator=(DepositionFftHolder&& o) noexcept;
+  ~DepositionFftHolder();
+  DepositionFft& get();
+
+ private:
+  DepositionFft* p_ = nullptr;
+};
+
+// Donors in scan order grouped into runs along x: a run's donors are consecutive in x, so a
+// weight table indexed by offset is read contiguously along it.
+struct DepositionRun {
+  int x = 0, y = 0;     // window node of the run's first donor
+  int len = 0;          // donors in the run
+  int first = 0;        // index of its first donor in the donor arrays
+};
+
+// Weights of (10)-(11) as functions of the integer offset e = donor - border (grid steps):
+// k = 1/|e|^2, (px, py) = -e/|e| (the unit offset from donor to border node). 0 at e = 0.
+struct DepositionTable {
+  int tx = -1, ty = -1;              // |e_x| <= tx, |e_y| <= ty
+  std::vector<double> k, px, py;     // row-major, row width 2 tx + 1
+  std::size_t index(int ex, int ey) const {
+    return std::size_t(ey + ty) * std::size_t(2 * tx + 1) + std::size_t(ex + tx);
+  }
+};
+
 struct DepositionScratch {
   std::vector<std::uint32_t> border;     // window indices of the border nodes
   std::vector<std::uint32_t> donors;     // window indices of the footprint nodes with removal
-  tbb::enumerable_thread_specific<std::vector<std::int64_t>> partial;  // per-thread deposits on border
-  tbb::enumerable_thread_specific<std::vector<double>> weights;       // per-thread weight rows
+  std::vector<int> bx, by;               // border nodes' window coordinates
+  std::vector<double> sinkCoef;          // per donor: (sinkage part [units]) / S_i
+  std::vector<double> sum;               // per donor: S_i = sum over border of 1/|d|^2
+  std::vector<DepositionRun> runs;       // all donors
+  // Donors with a bulldozing part: their own runs and arrays.
+  std::vector<DepositionRun> bullRuns;
+  std::vector<std::uint32_t> bullDonor;  // index into the donor arrays
+  std::vector<double> ux, uy;            // unit horizontal normal
+  std::vector<double> bullPart;          // bulldozing part [units]
+  std::vector<double> bullSum;           // B_i = sum over border of cos^m alpha / |d|^2
+  std::vector<double> bullCoef;          // bulldozing part / B_i (0 where B_i = 0)
+  std::vector<double> real;              // real deposit per border node before rounding [units]
+  std::vector<std::int64_t> floors;      // its integer part
+  std::vector<std::uint32_t> order;      // border nodes by fractional part
+  std::vector<std::uint8_t> near;        // window nodes 8-adjacent to a lowered node
+  DepositionTable table;
+  DepositionFftHolder fft;
+  bool usedFft = false;                  // the last call's sinkage part went by FFT
 };
 
 // lowered[n]: node n is in the footprint (its soil was lowered); removed[n] >= 0 units.
@@ -31,6 +85,7 @@ struct DepositionScratch {
 std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& lowered,
                               const std::vector<std::uint8_t>& room, const std::vector<std::int64_t>& removed,
                               const std::vector<Eigen::Vector3d>& normal,
-                              int exponent, DepositionScratch& scratch, std::vector<std::int64_t>& deposit);
+                              int exponent, DepositionScratch& scratch, std::vector<std::int64_t>& deposit,
+                              DepositionPath path = DepositionPath::Automatic);
 
 }  // namespace scm::kernels
