@@ -9,6 +9,7 @@
 #include <cstring>
 #include <mutex>
 #include <new>
+#include <optional>
 
 namespace scm::kernels {
 
@@ -144,57 +145,66 @@ int fftSize(int m) {
   }
 }
 
-// Cost of the sinkage sums, ns on one core of the development machine (bench/README.md,
-// BM_DepositionPath): direct ~ F B pairs, FFT ~ four transforms of the padded box.
-constexpr double kDirectNsPerPair = 0.55;
-constexpr double kFftNsPerPointLog = 1.0;
+// Cost of the sinkage sums on one core, fitted to BM_DepositionPath (vertical normal, r 10-80
+// nodes, bench/README.md): direct ~0.6 ns per (donor, border) pair (both passes), FFT ~1.27 ns
+// per P log2 P for the four transforms of the P-point padded box. Crossover near r = 18 (a
+// disc of ~1000 donors and ~150 border nodes). The choice depends on sizes only, never on
+// the thread count, so the deposits do not either (the direct sums scale with threads and
+// the FFT does not, so on 2 threads the true crossover lies somewhat higher).
+constexpr double kDirectNsPerPair = 0.6;
+constexpr double kFftNsPerPointLog = 1.27;
 bool fftIsCheaper(std::size_t donors, std::size_t border, int px, int py) {
   const double p = double(px) * double(py);
   return kFftNsPerPointLog * p * std::log2(p) < kDirectNsPerPair * double(donors) * double(border);
 }
 
+// The bulldozing weight cos^m alpha / |d|^2 from c = g.u, g the table's halved vector:
+// (c + |c|)^m is (2c)^m or 0 without a branch, so that the loops vectorise (GCC does not
+// if-convert a select whose arm it would fill with multiplications).
 template <int M>
-inline double cosPower(double c) {
-  if constexpr (M == 1) return c;
-  else if constexpr (M == 3) return c * c * c;
+inline double bullWeight(double c) {
+  const double p = c + std::fabs(c);
+  if constexpr (M == 1) return p;
+  else if constexpr (M == 3) return p * p * p;
   else {
-    const double c2 = c * c;
-    return c2 * c2 * c;
+    const double p2 = p * p;
+    return p2 * p2 * p;
   }
 }
 
-// Groups the donors (scan order, window coordinates from index) into runs along x.
-void makeRuns(const Window& w, const std::uint32_t* idx, std::size_t n, std::vector<DepositionRun>& runs) {
+// Groups donors (scan order; node(q) is the window index of the q-th) into runs along x.
+template <class Node>
+void makeRuns(const Window& w, std::size_t n, Node node, std::vector<DepositionRun>& runs) {
   runs.clear();
   for (std::size_t q = 0; q < n; ++q) {
-    const int x = w.li(idx[q]), y = w.lj(idx[q]);
-    if (!runs.empty()) {
-      DepositionRun& r = runs.back();
-      if (r.y == y && r.x + r.len == x) {
-        ++r.len;
-        continue;
-      }
-    }
-    runs.push_back({x, y, 1, int(q)});
+    const int x = w.li(node(q)), y = w.lj(node(q));
+    if (!runs.empty() && runs.back().y == y && runs.back().x + runs.back().len == x)
+      ++runs.back().len;
+    else
+      runs.push_back({x, y, 1, int(q)});
   }
 }
 
-void makeTable(const Window& w, DepositionTable& t) {
-  if (t.tx >= w.nx - 1 && t.ty >= w.ny - 1) return;
+void makeTable(const Window& w, int exponent, DepositionTable& t) {
+  if (t.tx >= w.nx - 1 && t.ty >= w.ny - 1 && t.exponent == exponent) return;
   t.tx = std::max(t.tx, w.nx - 1);
   t.ty = std::max(t.ty, w.ny - 1);
+  t.exponent = exponent;
   const std::size_t n = std::size_t(2 * t.tx + 1) * std::size_t(2 * t.ty + 1);
   t.k.assign(n, 0.0);
-  t.px.assign(n, 0.0);
-  t.py.assign(n, 0.0);
+  t.gx.assign(n, 0.0);
+  t.gy.assign(n, 0.0);
   for (int ey = -t.ty; ey <= t.ty; ++ey)
     for (int ex = -t.tx; ex <= t.tx; ++ex) {
       if (!ex && !ey) continue;
       const double r2 = double(ex) * ex + double(ey) * ey, r = std::sqrt(r2);
       const std::size_t q = t.index(ex, ey);
       t.k[q] = 1.0 / r2;  // eq (10): 1/|d|^2, d in grid steps (the spacing cancels)
-      t.px[q] = -ex / r;  // d = border - donor = -e
-      t.py[q] = -ey / r;
+      // eq (11): cos^m alpha / |d|^2 = (g . u)^m for g = (d/|d|) |d|^(-2/m), d = -e; halved
+      // so that the positive part is (c + |c|)^m.
+      const double g = 0.5 * std::pow(r, -2.0 / exponent) / r;
+      t.gx[q] = -ex * g;
+      t.gy[q] = -ey * g;
     }
 }
 
@@ -226,13 +236,9 @@ void bullSums(const DepositionScratch& s, std::size_t r0, std::size_t r1, double
     for (int j = 0; j < run.len; ++j) out[j] = 0.0;
     for (std::size_t k = 0; k < nb; ++k) {
       const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
-      const double* __restrict kp = t.k.data() + q;
-      const double* __restrict xp = t.px.data() + q;
-      const double* __restrict yp = t.py.data() + q;
-      for (int j = 0; j < run.len; ++j) {
-        const double c = xp[j] * ux[j] + yp[j] * uy[j];
-        out[j] += cosPower<M>(c > 0.0 ? c : 0.0) * kp[j];
-      }
+      const double* __restrict xp = t.gx.data() + q;
+      const double* __restrict yp = t.gy.data() + q;
+      for (int j = 0; j < run.len; ++j) out[j] += bullWeight<M>(xp[j] * ux[j] + yp[j] * uy[j]);
     }
   }
 }
@@ -265,23 +271,16 @@ double bullDeposit(const DepositionScratch& s, std::size_t k) {
   double total = 0.0;
   for (const DepositionRun& run : s.bullRuns) {
     const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
-    const double* __restrict kp = t.k.data() + q;
-    const double* __restrict xp = t.px.data() + q;
-    const double* __restrict yp = t.py.data() + q;
+    const double* __restrict xp = t.gx.data() + q;
+    const double* __restrict yp = t.gy.data() + q;
     const double* __restrict ux = s.ux.data() + run.first;
     const double* __restrict uy = s.uy.data() + run.first;
     const double* __restrict b = s.bullCoef.data() + run.first;
     double l[4] = {0, 0, 0, 0};
     int j = 0;
     for (; j + 4 <= run.len; j += 4)
-      for (int v = 0; v < 4; ++v) {
-        const double c = xp[j + v] * ux[j + v] + yp[j + v] * uy[j + v];
-        l[v] += b[j + v] * cosPower<M>(c > 0.0 ? c : 0.0) * kp[j + v];
-      }
-    for (; j < run.len; ++j) {
-      const double c = xp[j] * ux[j] + yp[j] * uy[j];
-      l[0] += b[j] * cosPower<M>(c > 0.0 ? c : 0.0) * kp[j];
-    }
+      for (int v = 0; v < 4; ++v) l[v] += b[j + v] * bullWeight<M>(xp[j + v] * ux[j + v] + yp[j + v] * uy[j + v]);
+    for (; j < run.len; ++j) l[0] += b[j] * bullWeight<M>(xp[j] * ux[j] + yp[j] * uy[j]);
     total += (l[0] + l[1]) + (l[2] + l[3]);
   }
   return total;
@@ -338,17 +337,33 @@ void roundConserving(DepositionScratch& s, std::int64_t total) {
   for (std::int64_t q = 0; q < left; ++q) ++s.floors[s.order[q]];
 }
 
-// S_i by FFT over the box holding the donors and the border.
-void sinkSumsByFft(const Window& w, DepositionScratch& s, const DepositionFft::Size& size, int x0, int y0) {
-  DepositionFft& f = s.fft.get();
-  double* real = f.real();
-  const std::size_t nb = s.border.size(), nd = s.donors.size();
-  auto at = [&](std::uint32_t n) { return std::size_t(w.lj(n) - y0) * size.px + std::size_t(w.li(n) - x0); };
-  // S_i: the border indicator convolved with 1/|e|^2 (the kernel is even, so correlation is convolution).
-  std::fill(real, real + std::size_t(size.px) * size.py, 0.0);
-  for (std::size_t k = 0; k < nb; ++k) real[at(s.border[k])] = 1.0;
-  f.convolve(size);
-  for (std::size_t q = 0; q < nd; ++q) s.sum[q] = real[at(s.donors[q])];
+// The sinkage sums by FFT over the box (origin x0, y0) holding the donors and the border:
+// S_i is the border indicator convolved with 1/|e|^2 (the kernel is even, so this correlation
+// is a convolution), and the deposits are the coefficients convolved with it.
+struct FftBox {
+  const Window& w;
+  DepositionFft& f;
+  const DepositionFft::Size& size;
+  int x0, y0;
+  std::size_t at(int x, int y) const { return std::size_t(y - y0) * std::size_t(size.px) + std::size_t(x - x0); }
+  double* clear() const {
+    std::fill(f.real(), f.real() + std::size_t(size.px) * std::size_t(size.py), 0.0);
+    return f.real();
+  }
+};
+
+void sinkSumsByFft(const FftBox& b, DepositionScratch& s) {
+  double* real = b.clear();
+  for (std::size_t k = 0; k < s.border.size(); ++k) real[b.at(s.bx[k], s.by[k])] = 1.0;
+  b.f.convolve(b.size);
+  for (std::size_t q = 0; q < s.donors.size(); ++q) s.sum[q] = real[b.at(b.w.li(s.donors[q]), b.w.lj(s.donors[q]))];
+}
+
+void sinkDepositsByFft(const FftBox& b, DepositionScratch& s) {
+  double* real = b.clear();
+  for (std::size_t q = 0; q < s.donors.size(); ++q) real[b.at(b.w.li(s.donors[q]), b.w.lj(s.donors[q]))] = s.sinkCoef[q];
+  b.f.convolve(b.size);
+  for (std::size_t k = 0; k < s.border.size(); ++k) s.real[k] = real[b.at(s.bx[k], s.by[k])];
 }
 
 }  // namespace
@@ -418,20 +433,10 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
       s.bullPart.push_back(units - sink);
     }
   }
-  makeTable(w, s.table);
-  makeRuns(w, s.donors.data(), nd, s.runs);
-  {  // the bulldozing donors' runs index their own arrays
-    s.bullRuns.clear();
-    for (std::size_t q = 0; q < s.bullDonor.size(); ++q) {
-      const std::uint32_t i = s.donors[s.bullDonor[q]];
-      const int x = w.li(i), y = w.lj(i);
-      if (!s.bullRuns.empty() && s.bullRuns.back().y == y && s.bullRuns.back().x + s.bullRuns.back().len == x)
-        ++s.bullRuns.back().len;
-      else
-        s.bullRuns.push_back({x, y, 1, int(q)});
-    }
-  }
+  makeTable(w, exponent, s.table);
   const std::size_t nbull = s.bullDonor.size();
+  makeRuns(w, nd, [&](std::size_t q) { return s.donors[q]; }, s.runs);
+  makeRuns(w, nbull, [&](std::size_t q) { return s.donors[s.bullDonor[q]]; }, s.bullRuns);
   s.bullSum.resize(nbull);
   s.bullCoef.resize(nbull);
 
@@ -440,11 +445,15 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
   const int px = fftSize(2 * (x1 - x0 + 1) - 1), py = fftSize(2 * (y1 - y0 + 1) - 1);
   const bool fft = path == DepositionPath::Fft || (path == DepositionPath::Automatic && fftIsCheaper(nd, nb, px, py));
   s.usedFft = fft;
-  const DepositionFft::Size* size = fft ? &s.fft.get().size(px, py) : nullptr;
+  std::optional<FftBox> box;
+  if (fft) {
+    DepositionFft& f = s.fft.get();
+    box.emplace(FftBox{w, f, f.size(px, py), x0, y0});
+  }
 
   // Normalisations S_i (10) and B_i (11).
   if (fft) {
-    sinkSumsByFft(w, s, *size, x0, y0);
+    sinkSumsByFft(*box, s);
   } else {
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask * s.runs.size() / (nd * nb));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.runs.size(), grain),
@@ -466,13 +475,7 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
   // Real deposits per border node.
   s.real.resize(nb);
   if (fft) {
-    DepositionFft& f = s.fft.get();
-    double* real = f.real();
-    std::fill(real, real + std::size_t(size->px) * size->py, 0.0);
-    for (std::size_t q = 0; q < nd; ++q)
-      real[std::size_t(w.lj(s.donors[q]) - y0) * size->px + std::size_t(w.li(s.donors[q]) - x0)] = s.sinkCoef[q];
-    f.convolve(*size);
-    for (std::size_t k = 0; k < nb; ++k) s.real[k] = real[std::size_t(s.by[k] - y0) * size->px + std::size_t(s.bx[k] - x0)];
+    sinkDepositsByFft(*box, s);
   } else {
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask / nd);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, grain), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -43,11 +43,13 @@ struct DepositionRun {
   int first = 0;        // index of its first donor in the donor arrays
 };
 
-// Weights of (10)-(11) as functions of the integer offset e = donor - border (grid steps):
-// k = 1/|e|^2, (px, py) = -e/|e| (the unit offset from donor to border node). 0 at e = 0.
+// Weights of (10)-(11) as functions of the integer offset e = donor - border (grid steps),
+// d = -e: k = 1/|d|^2 and g = (d/|d|) |d|^(-2/m) / 2, so that cos^m alpha / |d|^2 for a unit
+// horizontal normal u is (2 g.u)^m where g.u > 0. 0 at e = 0.
 struct DepositionTable {
   int tx = -1, ty = -1;              // |e_x| <= tx, |e_y| <= ty
-  std::vector<double> k, px, py;     // row-major, row width 2 tx + 1
+  int exponent = 0;                  // m the g were made for
+  std::vector<double> k, gx, gy;     // row-major, row width 2 tx + 1
   std::size_t index(int ex, int ey) const {
     return std::size_t(ey + ty) * std::size_t(2 * tx + 1) + std::size_t(ex + tx);
   }
