@@ -172,17 +172,26 @@ inline double bullWeight(double c) {
   }
 }
 
-// Groups donors (scan order; node(q) is the window index of the q-th) into runs along x.
+inline int padded(int len) { return (len + 3) & ~3; }
+
+// Groups donors (scan order; node(q) is the window index of the q-th) into runs along x and
+// gives each a slot: a run's slots start at a multiple of 4 and span padded(len). Returns
+// the number of slots.
 template <class Node>
-void makeRuns(const Window& w, std::size_t n, Node node, std::vector<DepositionRun>& runs) {
+std::size_t makeRuns(const Window& w, std::size_t n, Node node, std::vector<DepositionRun>& runs,
+                     std::vector<std::uint32_t>& slot) {
   runs.clear();
+  slot.resize(n);
+  std::size_t slots = 0;
   for (std::size_t q = 0; q < n; ++q) {
     const int x = w.li(node(q)), y = w.lj(node(q));
-    if (!runs.empty() && runs.back().y == y && runs.back().x + runs.back().len == x)
-      ++runs.back().len;
-    else
-      runs.push_back({x, y, 1, int(q)});
+    if (runs.empty() || runs.back().y != y || runs.back().x + runs.back().len != x) {
+      if (!runs.empty()) slots += std::size_t(padded(runs.back().len));
+      runs.push_back({x, y, 0, int(slots)});
+    }
+    slot[q] = std::uint32_t(runs.back().first + runs.back().len++);
   }
+  return runs.empty() ? 0 : slots + std::size_t(padded(runs.back().len));
 }
 
 void makeTable(const Window& w, int exponent, DepositionTable& t) {
@@ -190,7 +199,8 @@ void makeTable(const Window& w, int exponent, DepositionTable& t) {
   t.tx = std::max(t.tx, w.nx - 1);
   t.ty = std::max(t.ty, w.ny - 1);
   t.exponent = exponent;
-  const std::size_t n = std::size_t(2 * t.tx + 1) * std::size_t(2 * t.ty + 1);
+  // 3 entries of slack at the end: a run's padding slots read past its last offset.
+  const std::size_t n = std::size_t(2 * t.tx + 1) * std::size_t(2 * t.ty + 1) + 3;
   t.k.assign(n, 0.0);
   t.gx.assign(n, 0.0);
   t.gy.assign(n, 0.0);
@@ -208,80 +218,91 @@ void makeTable(const Window& w, int exponent, DepositionTable& t) {
     }
 }
 
-// S_i = sum over border nodes of 1/|d|^2 for the donors of runs [r0, r1).
-void sinkSums(const DepositionScratch& s, std::size_t r0, std::size_t r1, double* sum) {
+// The inner loops run over one run's slots, a multiple of 4 (padding slots hold zero
+// coefficients and directions), so they need no remainder loop; restrict parameters spare
+// them GCC's run-time aliasing checks.
+inline void addRow(double* __restrict out, const double* __restrict k, int n) {
+  for (int j = 0; j < n; ++j) out[j] += k[j];
+}
+
+template <int M>
+inline void addBullRow(double* __restrict out, const double* __restrict gx, const double* __restrict gy,
+                       const double* __restrict ux, const double* __restrict uy, int n) {
+  for (int j = 0; j < n; ++j) out[j] += bullWeight<M>(gx[j] * ux[j] + gy[j] * uy[j]);
+}
+
+// Four lanes in a fixed order, so a sum does not depend on how the work is split over threads.
+inline double dotRow(const double* __restrict c, const double* __restrict k, int n) {
+  double l0 = 0, l1 = 0, l2 = 0, l3 = 0;
+  for (int j = 0; j < n; j += 4) {
+    l0 += c[j] * k[j];
+    l1 += c[j + 1] * k[j + 1];
+    l2 += c[j + 2] * k[j + 2];
+    l3 += c[j + 3] * k[j + 3];
+  }
+  return (l0 + l1) + (l2 + l3);
+}
+
+template <int M>
+inline double dotBullRow(const double* __restrict b, const double* __restrict gx, const double* __restrict gy,
+                         const double* __restrict ux, const double* __restrict uy, int n) {
+  double l0 = 0, l1 = 0, l2 = 0, l3 = 0;
+  for (int j = 0; j < n; j += 4) {
+    l0 += b[j] * bullWeight<M>(gx[j] * ux[j] + gy[j] * uy[j]);
+    l1 += b[j + 1] * bullWeight<M>(gx[j + 1] * ux[j + 1] + gy[j + 1] * uy[j + 1]);
+    l2 += b[j + 2] * bullWeight<M>(gx[j + 2] * ux[j + 2] + gy[j + 2] * uy[j + 2]);
+    l3 += b[j + 3] * bullWeight<M>(gx[j + 3] * ux[j + 3] + gy[j + 3] * uy[j + 3]);
+  }
+  return (l0 + l1) + (l2 + l3);
+}
+
+// S_i = sum over border nodes of 1/|d|^2 (10), for the donors of runs [r0, r1).
+void sinkSums(DepositionScratch& s, std::size_t r0, std::size_t r1) {
   const DepositionTable& t = s.table;
-  const std::size_t nb = s.border.size();
   for (std::size_t r = r0; r < r1; ++r) {
     const DepositionRun& run = s.runs[r];
-    double* __restrict out = sum + run.first;
-    for (int j = 0; j < run.len; ++j) out[j] = 0.0;
-    for (std::size_t k = 0; k < nb; ++k) {
-      const double* __restrict kp = t.k.data() + t.index(run.x - s.bx[k], run.y - s.by[k]);
-      for (int j = 0; j < run.len; ++j) out[j] += kp[j];
-    }
+    double* out = s.sum.data() + run.first;
+    std::fill(out, out + padded(run.len), 0.0);
+    for (std::size_t k = 0; k < s.border.size(); ++k)
+      addRow(out, t.k.data() + t.index(run.x - s.bx[k], run.y - s.by[k]), padded(run.len));
   }
 }
 
 // B_i = sum over border nodes of cos^m alpha / |d|^2 (cos alpha > 0, else 0), eq (11).
 template <int M>
-void bullSums(const DepositionScratch& s, std::size_t r0, std::size_t r1, double* sum) {
+void bullSums(DepositionScratch& s, std::size_t r0, std::size_t r1) {
   const DepositionTable& t = s.table;
-  const std::size_t nb = s.border.size();
   for (std::size_t r = r0; r < r1; ++r) {
     const DepositionRun& run = s.bullRuns[r];
-    double* __restrict out = sum + run.first;
-    const double* __restrict ux = s.ux.data() + run.first;
-    const double* __restrict uy = s.uy.data() + run.first;
-    for (int j = 0; j < run.len; ++j) out[j] = 0.0;
-    for (std::size_t k = 0; k < nb; ++k) {
+    double* out = s.bullSum.data() + run.first;
+    std::fill(out, out + padded(run.len), 0.0);
+    for (std::size_t k = 0; k < s.border.size(); ++k) {
       const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
-      const double* __restrict xp = t.gx.data() + q;
-      const double* __restrict yp = t.gy.data() + q;
-      for (int j = 0; j < run.len; ++j) out[j] += bullWeight<M>(xp[j] * ux[j] + yp[j] * uy[j]);
+      addBullRow<M>(out, t.gx.data() + q, t.gy.data() + q, s.ux.data() + run.first, s.uy.data() + run.first,
+                    padded(run.len));
     }
   }
 }
 
-// Sum over donors of coef_i / |d|^2 onto border node k: four lanes in a fixed order, so
-// the result does not depend on how the border nodes are split over threads.
+// Sum over donors of (sinkage part / S_i) / |d|^2 onto border node k, eq (10).
 double sinkDeposit(const DepositionScratch& s, std::size_t k) {
   const DepositionTable& t = s.table;
   double total = 0.0;
-  for (const DepositionRun& run : s.runs) {
-    const double* __restrict kp = t.k.data() + t.index(run.x - s.bx[k], run.y - s.by[k]);
-    const double* __restrict c = s.sinkCoef.data() + run.first;
-    double l0 = 0, l1 = 0, l2 = 0, l3 = 0;
-    int j = 0;
-    for (; j + 4 <= run.len; j += 4) {
-      l0 += c[j] * kp[j];
-      l1 += c[j + 1] * kp[j + 1];
-      l2 += c[j + 2] * kp[j + 2];
-      l3 += c[j + 3] * kp[j + 3];
-    }
-    for (; j < run.len; ++j) l0 += c[j] * kp[j];
-    total += (l0 + l1) + (l2 + l3);
-  }
+  for (const DepositionRun& run : s.runs)
+    total += dotRow(s.sinkCoef.data() + run.first, t.k.data() + t.index(run.x - s.bx[k], run.y - s.by[k]),
+                    padded(run.len));
   return total;
 }
 
+// Sum over bulldozing donors of (bulldozed part / B_i) cos^m alpha / |d|^2 onto border node k, eq (11).
 template <int M>
 double bullDeposit(const DepositionScratch& s, std::size_t k) {
   const DepositionTable& t = s.table;
   double total = 0.0;
   for (const DepositionRun& run : s.bullRuns) {
     const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
-    const double* __restrict xp = t.gx.data() + q;
-    const double* __restrict yp = t.gy.data() + q;
-    const double* __restrict ux = s.ux.data() + run.first;
-    const double* __restrict uy = s.uy.data() + run.first;
-    const double* __restrict b = s.bullCoef.data() + run.first;
-    double l[4] = {0, 0, 0, 0};
-    int j = 0;
-    for (; j + 4 <= run.len; j += 4)
-      for (int v = 0; v < 4; ++v) l[v] += b[j + v] * bullWeight<M>(xp[j + v] * ux[j + v] + yp[j + v] * uy[j + v]);
-    for (; j < run.len; ++j) l[0] += b[j] * bullWeight<M>(xp[j] * ux[j] + yp[j] * uy[j]);
-    total += (l[0] + l[1]) + (l[2] + l[3]);
+    total += dotBullRow<M>(s.bullCoef.data() + run.first, t.gx.data() + q, t.gy.data() + q, s.ux.data() + run.first,
+                           s.uy.data() + run.first, padded(run.len));
   }
   return total;
 }
@@ -293,7 +314,7 @@ void bulldozing(DepositionScratch& s, bool sums) {
   if (sums) {
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask * s.bullRuns.size() / (nd * nb));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.bullRuns.size(), grain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { bullSums<M>(s, r.begin(), r.end(), s.bullSum.data()); });
+                      [&](const tbb::blocked_range<std::size_t>& r) { bullSums<M>(s, r.begin(), r.end()); });
   } else {
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask / nd);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, grain), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -356,12 +377,12 @@ void sinkSumsByFft(const FftBox& b, DepositionScratch& s) {
   double* real = b.clear();
   for (std::size_t k = 0; k < s.border.size(); ++k) real[b.at(s.bx[k], s.by[k])] = 1.0;
   b.f.convolve(b.size);
-  for (std::size_t q = 0; q < s.donors.size(); ++q) s.sum[q] = real[b.at(b.w.li(s.donors[q]), b.w.lj(s.donors[q]))];
+  for (std::size_t q = 0; q < s.donors.size(); ++q) s.sum[s.slot[q]] = real[b.at(b.w.li(s.donors[q]), b.w.lj(s.donors[q]))];
 }
 
 void sinkDepositsByFft(const FftBox& b, DepositionScratch& s) {
   double* real = b.clear();
-  for (std::size_t q = 0; q < s.donors.size(); ++q) real[b.at(b.w.li(s.donors[q]), b.w.lj(s.donors[q]))] = s.sinkCoef[q];
+  for (std::size_t q = 0; q < s.donors.size(); ++q) real[b.at(b.w.li(s.donors[q]), b.w.lj(s.donors[q]))] = s.sinkCoef[s.slot[q]];
   b.f.convolve(b.size);
   for (std::size_t k = 0; k < s.border.size(); ++k) s.real[k] = real[b.at(s.bx[k], s.by[k])];
 }
@@ -409,11 +430,10 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
   }
   // Split of each removal, eq (8): cos^2 beta of it sinks, the rest is bulldozed along the
   // normal's horizontal part. Without a horizontal direction it all spreads as sinkage.
-  s.sinkCoef.resize(nd);
-  s.sum.resize(nd);
+  s.sinkUnits.resize(nd);
   s.bullDonor.clear();
-  s.ux.clear();
-  s.uy.clear();
+  s.bux.clear();
+  s.buy.clear();
   s.bullPart.clear();
   for (std::size_t q = 0; q < nd; ++q) {
     const std::uint32_t i = s.donors[q];
@@ -424,21 +444,30 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
     const double horiz = std::hypot(nu.x(), nu.y());
     const double cos2beta = std::min(1.0, nu.z() * nu.z() / nu.squaredNorm());  // eq (8)
     const double sink = units * cos2beta;
-    s.sinkCoef[q] = units;
+    s.sinkUnits[q] = units;
     if (horiz > 1e-9 && sink < units) {
-      s.sinkCoef[q] = sink;
+      s.sinkUnits[q] = sink;
       s.bullDonor.push_back(std::uint32_t(q));
-      s.ux.push_back(nu.x() / horiz);
-      s.uy.push_back(nu.y() / horiz);
+      s.bux.push_back(nu.x() / horiz);
+      s.buy.push_back(nu.y() / horiz);
       s.bullPart.push_back(units - sink);
     }
   }
   makeTable(w, exponent, s.table);
   const std::size_t nbull = s.bullDonor.size();
-  makeRuns(w, nd, [&](std::size_t q) { return s.donors[q]; }, s.runs);
-  makeRuns(w, nbull, [&](std::size_t q) { return s.donors[s.bullDonor[q]]; }, s.bullRuns);
-  s.bullSum.resize(nbull);
-  s.bullCoef.resize(nbull);
+  const std::size_t slots = makeRuns(w, nd, [&](std::size_t q) { return s.donors[q]; }, s.runs, s.slot);
+  const std::size_t bullSlots =
+      makeRuns(w, nbull, [&](std::size_t q) { return s.donors[s.bullDonor[q]]; }, s.bullRuns, s.bullSlot);
+  s.sum.resize(slots);
+  s.sinkCoef.assign(slots, 0.0);
+  s.ux.assign(bullSlots, 0.0);
+  s.uy.assign(bullSlots, 0.0);
+  s.bullSum.resize(bullSlots);
+  s.bullCoef.assign(bullSlots, 0.0);
+  for (std::size_t q = 0; q < nbull; ++q) {
+    s.ux[s.bullSlot[q]] = s.bux[q];
+    s.uy[s.bullSlot[q]] = s.buy[q];
+  }
 
   // The direct sums cost ~F B; the FFT four transforms of a box twice the data's extent
   // (so that the circular convolution is the linear one).
@@ -457,20 +486,19 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
   } else {
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask * s.runs.size() / (nd * nb));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.runs.size(), grain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { sinkSums(s, r.begin(), r.end(), s.sum.data()); });
+                      [&](const tbb::blocked_range<std::size_t>& r) { sinkSums(s, r.begin(), r.end()); });
   }
   bulldozing(s, exponent, true);
   // Coefficients: part / normalisation. With no border node ahead of the face (B_i = 0),
   // the bulldozed part spreads like the sinkage part.
   for (std::size_t q = 0; q < nbull; ++q) {
-    if (s.bullSum[q] > 0) {
-      s.bullCoef[q] = s.bullPart[q] / s.bullSum[q];
-    } else {
-      s.bullCoef[q] = 0.0;
-      s.sinkCoef[s.bullDonor[q]] += s.bullPart[q];
-    }
+    const std::uint32_t b = s.bullSlot[q];
+    if (s.bullSum[b] > 0)
+      s.bullCoef[b] = s.bullPart[q] / s.bullSum[b];
+    else
+      s.sinkUnits[s.bullDonor[q]] += s.bullPart[q];
   }
-  for (std::size_t q = 0; q < nd; ++q) s.sinkCoef[q] /= s.sum[q];
+  for (std::size_t q = 0; q < nd; ++q) s.sinkCoef[s.slot[q]] = s.sinkUnits[q] / s.sum[s.slot[q]];
 
   // Real deposits per border node.
   s.real.resize(nb);

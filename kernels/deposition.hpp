@@ -36,11 +36,13 @@ class DepositionFftHolder {
 };
 
 // Donors in scan order grouped into runs along x: a run's donors are consecutive in x, so a
-// weight table indexed by offset is read contiguously along it.
+// weight table indexed by offset is read contiguously along it. Per-donor arrays the inner
+// loops read are indexed by slot: a run's slots start at a multiple of 4 and are padded to
+// one, the padding holding zeros.
 struct DepositionRun {
   int x = 0, y = 0;     // window node of the run's first donor
   int len = 0;          // donors in the run
-  int first = 0;        // index of its first donor in the donor arrays
+  int first = 0;        // slot of its first donor
 };
 
 // Weights of (10)-(11) as functions of the integer offset e = donor - border (grid steps),
@@ -59,16 +61,20 @@ struct DepositionScratch {
   std::vector<std::uint32_t> border;     // window indices of the border nodes
   std::vector<std::uint32_t> donors;     // window indices of the footprint nodes with removal
   std::vector<int> bx, by;               // border nodes' window coordinates
-  std::vector<double> sinkCoef;          // per donor: (sinkage part [units]) / S_i
-  std::vector<double> sum;               // per donor: S_i = sum over border of 1/|d|^2
+  std::vector<double> sinkUnits;         // per donor: sinkage part, and the bulldozed part if it has no face [units]
   std::vector<DepositionRun> runs;       // all donors
-  // Donors with a bulldozing part: their own runs and arrays.
+  std::vector<std::uint32_t> slot;       // per donor
+  std::vector<double> sum;               // per slot: S_i = sum over border of 1/|d|^2
+  std::vector<double> sinkCoef;          // per slot: sinkUnits / S_i
+  // Donors with a bulldozing part: their own runs and slots.
+  std::vector<std::uint32_t> bullDonor;  // per bulldozing donor: its donor index
+  std::vector<double> bux, buy;          // per bulldozing donor: unit horizontal normal
+  std::vector<double> bullPart;          // per bulldozing donor: bulldozed part [units]
   std::vector<DepositionRun> bullRuns;
-  std::vector<std::uint32_t> bullDonor;  // index into the donor arrays
-  std::vector<double> ux, uy;            // unit horizontal normal
-  std::vector<double> bullPart;          // bulldozing part [units]
-  std::vector<double> bullSum;           // B_i = sum over border of cos^m alpha / |d|^2
-  std::vector<double> bullCoef;          // bulldozing part / B_i (0 where B_i = 0)
+  std::vector<std::uint32_t> bullSlot;   // per bulldozing donor
+  std::vector<double> ux, uy;            // per slot: unit horizontal normal
+  std::vector<double> bullSum;           // per slot: B_i = sum over border of cos^m alpha / |d|^2
+  std::vector<double> bullCoef;          // per slot: bulldozed part / B_i (0 where B_i = 0)
   std::vector<double> real;              // real deposit per border node before rounding [units]
   std::vector<std::int64_t> floors;      // its integer part
   std::vector<std::uint32_t> order;      // border nodes by fractional part
