@@ -244,6 +244,16 @@ inline double dotRow(const double* __restrict c, const double* __restrict k, int
 }
 
 template <int M>
+inline void addBullRowKept(double* __restrict out, double* __restrict kept, const double* __restrict gx,
+                           const double* __restrict gy, const double* __restrict ux, const double* __restrict uy, int n) {
+  for (int j = 0; j < n; ++j) {
+    const double v = bullWeight<M>(gx[j] * ux[j] + gy[j] * uy[j]);
+    kept[j] = v;
+    out[j] += v;
+  }
+}
+
+template <int M>
 inline double dotBullRow(const double* __restrict b, const double* __restrict gx, const double* __restrict gy,
                          const double* __restrict ux, const double* __restrict uy, int n) {
   double l0 = 0, l1 = 0, l2 = 0, l3 = 0;
@@ -268,18 +278,24 @@ void sinkSums(DepositionScratch& s, std::size_t r0, std::size_t r1) {
   }
 }
 
-// B_i = sum over border nodes of cos^m alpha / |d|^2 (cos alpha > 0, else 0), eq (11).
+// B_i = sum over border nodes of cos^m alpha / |d|^2 (cos alpha > 0, else 0), eq (11), for
+// the bulldozing runs [r0, r1); with `kept`, each weight is also kept there (border-major).
 template <int M>
-void bullSums(DepositionScratch& s, std::size_t r0, std::size_t r1) {
+void bullSums(DepositionScratch& s, std::size_t r0, std::size_t r1, bool kept) {
   const DepositionTable& t = s.table;
+  const std::size_t slots = s.bullSum.size();
   for (std::size_t r = r0; r < r1; ++r) {
     const DepositionRun& run = s.bullRuns[r];
     double* out = s.bullSum.data() + run.first;
     std::fill(out, out + padded(run.len), 0.0);
     for (std::size_t k = 0; k < s.border.size(); ++k) {
       const std::size_t q = t.index(run.x - s.bx[k], run.y - s.by[k]);
-      addBullRow<M>(out, t.gx.data() + q, t.gy.data() + q, s.ux.data() + run.first, s.uy.data() + run.first,
-                    padded(run.len));
+      const double *gx = t.gx.data() + q, *gy = t.gy.data() + q;
+      const double *ux = s.ux.data() + run.first, *uy = s.uy.data() + run.first;
+      if (kept)
+        addBullRowKept<M>(out, s.bullWeights.data() + k * slots + run.first, gx, gy, ux, uy, padded(run.len));
+      else
+        addBullRow<M>(out, gx, gy, ux, uy, padded(run.len));
     }
   }
 }
@@ -307,18 +323,26 @@ double bullDeposit(const DepositionScratch& s, std::size_t k) {
   return total;
 }
 
+// Up to this many (border, slot) weights of (11) are kept from the sums for the deposits
+// (8 MB): the deposits then cost a plain dot product per border node instead of recomputing
+// each weight. Whether they are kept depends on the sizes only.
+constexpr std::size_t kKeptWeights = std::size_t(1) << 20;
+
 template <int M>
 void bulldozing(DepositionScratch& s, bool sums) {
-  const std::size_t nb = s.border.size(), nd = s.bullDonor.size();
+  const std::size_t nb = s.border.size(), nd = s.bullDonor.size(), slots = s.bullSum.size();
   if (nd == 0) return;
+  const bool kept = nb * slots <= kKeptWeights;
   if (sums) {
+    if (kept) s.bullWeights.resize(nb * slots);
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask * s.bullRuns.size() / (nd * nb));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.bullRuns.size(), grain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { bullSums<M>(s, r.begin(), r.end()); });
+                      [&](const tbb::blocked_range<std::size_t>& r) { bullSums<M>(s, r.begin(), r.end(), kept); });
   } else {
     const std::size_t grain = std::max<std::size_t>(1, kPairsPerTask / nd);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, grain), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) s.real[k] += bullDeposit<M>(s, k);
+      for (std::size_t k = r.begin(); k != r.end(); ++k)
+        s.real[k] += kept ? dotRow(s.bullCoef.data(), s.bullWeights.data() + k * slots, int(slots)) : bullDeposit<M>(s, k);
     });
   }
 }

@@ -75,6 +75,7 @@ struct DepositionScratch {
   std::vector<double> ux, uy;            // per slot: unit horizontal normal
   std::vector<double> bullSum;           // per slot: B_i = sum over border of cos^m alpha / |d|^2
   std::vector<double> bullCoef;          // per slot: bulldozed part / B_i (0 where B_i = 0)
+  std::vector<double> bullWeights;       // per (border node, slot): cos^m alpha / |d|^2, when kept
   std::vector<double> real;              // real deposit per border node before rounding [units]
   std::vector<std::int64_t> floors;      // its integer part
   std::vector<std::uint32_t> order;      // border nodes by fractional part

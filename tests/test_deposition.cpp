@@ -226,22 +226,27 @@ TEST(Deposition, MatchesDoublePrecisionReferenceOnBothPaths) {
   }
 }
 
-// The same deposits, to the unit, on 1 and 2 threads, on both paths and large enough for
-// the work to be split.
+// The same deposits, to the unit, on 1 and 2 threads, on both paths, large enough for the
+// work to be split, with the bulldozing weights kept (r 12) and recomputed (r 35).
 TEST(Deposition, OneAndTwoThreadsGiveIdenticalDeposits) {
   std::mt19937 rng(5);
-  Footprint s = disc(91, 35, Eigen::Vector3d(0, 0, -1), 0);
-  randomise(s, rng);
-  for (DepositionPath path : {DepositionPath::Direct, DepositionPath::Fft}) {
-    std::vector<std::int64_t> deposits[2];
-    for (int threads : {1, 2}) {
-      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-      Footprint t = s;
-      DepositionScratch scratch;
-      scm::kernels::depositDisplaced(t.w, t.lowered, t.room, t.removed, t.normal, 3, scratch, t.deposit, path);
-      deposits[threads - 1] = t.deposit;
+  for (int r : {12, 35}) {
+    Footprint s = disc(2 * r + 21, r, Eigen::Vector3d(0, 0, -1), 0);
+    randomise(s, rng);
+    for (DepositionPath path : {DepositionPath::Direct, DepositionPath::Fft}) {
+      std::vector<std::int64_t> deposits[2];
+      std::vector<double> reals[2];  // before rounding: bit for bit, not just to the unit
+      for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+        Footprint t = s;
+        DepositionScratch scratch;
+        scm::kernels::depositDisplaced(t.w, t.lowered, t.room, t.removed, t.normal, 3, scratch, t.deposit, path);
+        deposits[threads - 1] = t.deposit;
+        reals[threads - 1] = scratch.real;
+      }
+      EXPECT_EQ(deposits[0], deposits[1]) << "r " << r << (path == DepositionPath::Fft ? " fft" : "");
+      EXPECT_EQ(reals[0], reals[1]) << "r " << r << (path == DepositionPath::Fft ? " fft" : "");
     }
-    EXPECT_EQ(deposits[0], deposits[1]) << "fft " << (path == DepositionPath::Fft);
   }
 }
 
