@@ -324,9 +324,11 @@ double bullDeposit(const DepositionScratch& s, std::size_t k) {
 }
 
 // Up to this many (border, slot) weights of (11) are kept from the sums for the deposits
-// (8 MB): the deposits then cost a plain dot product per border node instead of recomputing
-// each weight. Whether they are kept depends on the sizes only.
-constexpr std::size_t kKeptWeights = std::size_t(1) << 20;
+// (2 MB): the deposits then cost a plain dot product per border node instead of recomputing
+// each weight. BM_DepositionPath, raked: -19 % at r = 10, -8 % at r = 20, but +4 % at r = 30
+// (6 MB kept), where reading them back costs more than recomputing. Whether they are kept
+// depends on the sizes only.
+constexpr std::size_t kKeptWeights = std::size_t(1) << 18;
 
 template <int M>
 void bulldozing(DepositionScratch& s, bool sums) {
