@@ -194,10 +194,11 @@ std::size_t makeRuns(const Window& w, std::size_t n, Node node, std::vector<Depo
   return runs.empty() ? 0 : slots + std::size_t(padded(runs.back().len));
 }
 
-void makeTable(const Window& w, int exponent, DepositionTable& t) {
-  if (t.tx >= w.nx - 1 && t.ty >= w.ny - 1 && t.exponent == exponent) return;
-  t.tx = std::max(t.tx, w.nx - 1);
-  t.ty = std::max(t.ty, w.ny - 1);
+// Offsets up to (tx, ty): the extent of the box holding donors and border. Only grows.
+void makeTable(int tx, int ty, int exponent, DepositionTable& t) {
+  if (t.tx >= tx && t.ty >= ty && t.exponent == exponent) return;
+  t.tx = std::max(t.tx, tx);
+  t.ty = std::max(t.ty, ty);
   t.exponent = exponent;
   // 3 entries of slack at the end: a run's padding slots read past its last offset.
   const std::size_t n = std::size_t(2 * t.tx + 1) * std::size_t(2 * t.ty + 1) + 3;
@@ -479,7 +480,7 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
       s.bullPart.push_back(units - sink);
     }
   }
-  makeTable(w, exponent, s.table);
+  makeTable(x1 - x0, y1 - y0, exponent, s.table);
   const std::size_t nbull = s.bullDonor.size();
   const std::size_t slots = makeRuns(w, nd, [&](std::size_t q) { return s.donors[q]; }, s.runs, s.slot);
   const std::size_t bullSlots =
