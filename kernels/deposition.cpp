@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -159,17 +160,21 @@ bool fftIsCheaper(std::size_t donors, std::size_t border, int px, int py) {
 }
 
 // The bulldozing weight cos^m alpha / |d|^2 from c = g.u, g the table's halved vector:
-// (c + |c|)^m is (2c)^m or 0 without a branch, so that the loops vectorise (GCC does not
-// if-convert a select whose arm it would fill with multiplications).
+// (c + |c|)^m is (2c)^m for c > 0 and 0 otherwise without a branch, so that the loops vectorise (GCC does
+// not if-convert a select whose arm it would fill with multiplications). A border node at
+// right angles to the face (cos alpha = 0 but for rounding, |c| ~ 1e-17) is not ahead of
+// it: c must reach kAhead, or rounding alone would decide whether such a node takes a
+// donor's whole bulldozed part when no other node lies ahead (the old kernel's c > 0 did).
+// kAhead is cos alpha > 2e-13 |d|^(2/m), far above the rounding of c and far below any
+// weight that matters (< 1e-13 of the nearest node's).
+constexpr double kAhead = 1e-13;
 template <int M>
 inline double bullWeight(double c) {
-  const double p = c + std::fabs(c);
-  if constexpr (M == 1) return p;
-  else if constexpr (M == 3) return p * p * p;
-  else {
-    const double p2 = p * p;
-    return p2 * p2 * p;
-  }
+  const double p = c + std::fabs(c), p2 = p * p;
+  const double w = M == 1 ? p : M == 3 ? p2 * p : p2 * p2 * p;
+  // w where c >= kAhead, else 0, by the sign bit of c - kAhead (a compare would not vectorise).
+  const std::uint64_t behind = std::bit_cast<std::uint64_t>(c - kAhead) >> 63;
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(w) & (behind - 1));
 }
 
 inline int padded(int len) { return (len + 3) & ~3; }

@@ -73,7 +73,9 @@ std::vector<double> reference(const Footprint& s, int m) {
       const double dx = w.li(border[k]) - w.li(i), dy = w.lj(border[k]) - w.lj(i);
       ws[k] = 1.0 / (dx * dx + dy * dy);                                 // eq (10)
       const double c = horiz > 0 ? (dx * nu.x() + dy * nu.y()) / (horiz * std::hypot(dx, dy)) : 0.0;
-      wb[k] = c > 0 ? std::pow(c, m) * ws[k] : 0.0;                      // eq (11)
+      // eq (11); "ahead" (cos alpha > 0) with the kernel's margin against rounding at right angles
+      const bool ahead = c > 2e-13 * std::pow(dx * dx + dy * dy, 1.0 / m);
+      wb[k] = ahead ? std::pow(c, m) * ws[k] : 0.0;
       sum += ws[k];
       bsum += wb[k];
     }
@@ -182,7 +184,9 @@ TEST(Deposition, NoBorderNodesDepositsNothing) {
 
 // The kernel against eqs (10)-(11) pair by pair: within one unit on every border node (one
 // rounding), nothing elsewhere, the total exact; small and large footprints, raked normals,
-// all three exponents, a footprint at the window's edge and one in two pieces, both paths.
+// all three exponents, a footprint at the window's edge, one in two pieces, and one whose
+// faces point away from the only border nodes with room (the bulldozed part then spreads
+// like the sinkage part), both paths.
 TEST(Deposition, MatchesDoublePrecisionReferenceOnBothPaths) {
   std::mt19937 rng(11);
   struct Case {
@@ -190,9 +194,10 @@ TEST(Deposition, MatchesDoublePrecisionReferenceOnBothPaths) {
     double r;
     int shiftX;  // moves the disc towards the window's edge
     bool twoPieces;
+    bool faceAway;  // room only at x < n/2, every normal leaning towards +x
   };
-  for (const Case& c : {Case{15, 2, 0, false}, Case{25, 6, 0, false}, Case{30, 8, 9, false}, Case{61, 14, 0, true},
-                        Case{101, 40, 0, false}}) {
+  for (const Case& c : {Case{15, 2, 0, false, false}, Case{25, 6, 0, false, false}, Case{30, 8, 9, false, false},
+                        Case{61, 14, 0, true, false}, Case{101, 40, 0, false, false}, Case{31, 9, 0, false, true}}) {
     for (int m : {1, 3, 5}) {
       Footprint s = disc(c.n, c.r, Eigen::Vector3d(0, 0, -1), 0);
       if (c.shiftX) {
@@ -205,6 +210,12 @@ TEST(Deposition, MatchesDoublePrecisionReferenceOnBothPaths) {
         for (int j = 0; j < c.n; ++j)
           for (int i = 0; i < 10; ++i) s.lowered[s.w.index(i, j)] = j % 7 != 3;  // a striped strip
       randomise(s, rng);
+      if (c.faceAway)
+        for (int j = 0; j < c.n; ++j)
+          for (int i = 0; i < c.n; ++i) {
+            s.room[s.w.index(i, j)] = i < c.n / 2;
+            s.normal[s.w.index(i, j)] = Eigen::Vector3d(0.5, 0.1 * (j % 3 - 1), -0.8).normalized();
+          }
       const std::vector<double> ref = reference(s, m);
       const std::int64_t removed = std::accumulate(s.removed.begin(), s.removed.end(), std::int64_t(0));
       for (DepositionPath path : {DepositionPath::Direct, DepositionPath::Fft}) {
@@ -218,6 +229,11 @@ TEST(Deposition, MatchesDoublePrecisionReferenceOnBothPaths) {
         for (std::size_t k = 0; k < scratch.border.size(); ++k)
           worstReal = std::max(worstReal, std::abs(scratch.real[k] - ref[scratch.border[k]]));
         const std::string what = "n " + std::to_string(c.n) + " m " + std::to_string(m) + (path == DepositionPath::Fft ? " fft" : "");
+        std::size_t faceless = 0;  // bulldozing donors with no border node ahead
+        for (std::uint32_t slot : scratch.bullSlot) faceless += !(scratch.bullSum[slot] > 0);
+        if (c.faceAway) {
+          EXPECT_GT(faceless, 0u) << what;
+        }
         EXPECT_LT(worst, 1.0) << what;
         // Before the rounding, the sums agree to floating-point accuracy (1e-7 units of ~1e10).
         EXPECT_LT(worstReal, 1e-13 * double(removed)) << what;
