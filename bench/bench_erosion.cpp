@@ -4,11 +4,16 @@
 // deformation parts switched on and off (a switched-off part must cost nothing).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "bench_common.hpp"
 #include "engine/press.hpp"
+#include "engine/rig.hpp"
+#include "engine/step.hpp"
+#include "io/scene.hpp"
 #include "kernels/erosion.hpp"
 
 namespace scm::bench {
@@ -108,9 +113,142 @@ void BM_WheelRutStep(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "displacement" : state.range(0) == 1 ? "+deposition" : "+deposition+erosion");
 }
 
+// The full-physics wheel scenes (datasets/scenes/bench-wheel-full-{5,10}mm.json), run
+// whole (10 000 steps of 1 ms) once: erosion's share of the step and its passes per step.
+// Counters: erosion_us and step_us per step (the stage clocks), the median / mean / 90th
+// percentile of the passes per step, the fraction of steps that stopped at the pass cap
+// unconverged, the volume erosion moved, and the steady pull and sinkage (the physics).
+// The active set's own counters (0 with the erosion of 2e41dea, which has none: this file
+// builds against both, for before/after figures).
+template <class E>
+double loadedTiles(const E& e) {
+  if constexpr (requires { e.tiles; }) return double(e.tiles);
+  else return 0.0;
+}
+template <class E>
+double tileSweeps(const E& e) {
+  if constexpr (requires { e.tileSweeps; }) return double(e.tileSweeps);
+  else return 0.0;
+}
+template <class E>
+double nodeVisits(const E& e) {
+  if constexpr (requires { e.nodeVisits; }) return double(e.nodeVisits);
+  else return 0.0;
+}
+
+io::SceneSpec wheelScene(std::int64_t dUm) {
+  const std::filesystem::path scenes = std::filesystem::path(__FILE__).parent_path().parent_path() / "datasets" / "scenes";
+  return io::readScene((scenes / (dUm == 5000 ? "bench-wheel-full-5mm.json" : "bench-wheel-full-10mm.json")).string());
+}
+
+void BM_ErosionScene(benchmark::State& state) {
+  auto limit = threadLimit(state.range(1));
+  const io::SceneSpec scene = wheelScene(state.range(0));
+  std::vector<int> passes;
+  passes.reserve(std::size_t(scene.steps));
+  int capped = 0;
+  double pull = 0.0, sinkage = 0.0, steady = 0.0, moved = 0.0, tiles = 0.0, sweeps = 0.0;
+  StageTimes times;
+  const OtherLoad other;
+  for (auto _ : state) {
+    World w;
+    w.addBody(Body("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps));
+    RigSpec rig = scene.rig;
+    rig.slip = scene.slips[0];
+    RigRun run(scene.model, w, rig, scene.dt);
+    passes.clear();
+    capped = 0;
+    pull = sinkage = steady = tiles = sweeps = 0.0;
+    for (int k = 0; k < scene.steps; ++k) {
+      const RigSample s = run.step();
+      passes.push_back(w.erosion.iterations);
+      capped += w.erosion.converged ? 0 : 1;
+      tiles += loadedTiles(w.erosion);
+      sweeps += tileSweeps(w.erosion);
+      if (s.time < scene.rigSteadyFrom) continue;
+      pull += s.drawbarPull;
+      sinkage += s.sinkage;
+      steady += 1;
+    }
+    times = w.timing;
+    moved = w.erodedMovedTotal;
+  }
+  other.report(state);
+  const double steps = double(std::max<std::size_t>(passes.size(), 1));
+  state.counters["erosion_us"] = 1e6 * times.erosion / steps;
+  state.counters["step_us"] = 1e6 * times.total() / steps;
+  std::vector<int> sorted = passes;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0.0;
+  for (int p : sorted) sum += p;
+  state.counters["passes_median"] = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  state.counters["passes_p90"] = sorted.empty() ? 0.0 : sorted[sorted.size() * 9 / 10];
+  state.counters["passes_mean"] = sum / steps;
+  state.counters["capped_frac"] = double(capped) / steps;
+  state.counters["moved_cm3"] = 1e6 * moved;
+  state.counters["tiles"] = tiles / steps;        // loaded per step
+  state.counters["tile_sweeps"] = sweeps / steps;  // swept per step, summed over the passes
+  state.counters["pull_N"] = pull / std::max(steady, 1.0);
+  state.counters["sinkage_mm"] = 1e3 * sinkage / std::max(steady, 1.0);
+}
+
+// The erosion stage alone in the same scenes: the rig runs the rest of each step with erosion
+// switched off and erodeSoil follows it (what step() does), timed alone; after 2 s of rolling,
+// 2000 steps (the wheel's rut walls let go row by row, its bulldozed soil keeps coming).
+// Counters per step: passes (mean), the fraction of steps stopped at the cap, volume moved.
+void BM_ErosionRig(benchmark::State& state) {
+  auto limit = threadLimit(state.range(1));
+  const io::SceneSpec scene = wheelScene(state.range(0));
+  Model rest = scene.model;
+  rest.options.soil.erosion = false;
+  World w;
+  w.addBody(Body("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps));
+  RigSpec rig = scene.rig;
+  rig.slip = scene.slips[0];
+  RigRun run(rest, w, rig, scene.dt);
+  for (int k = 0; k < 2000; ++k) {
+    run.step();
+    erodeSoil(scene.model, w);
+  }
+  double passes = 0, capped = 0, moved = 0, tiles = 0, sweeps = 0, visits = 0;
+  const OtherLoad other;
+  for (auto _ : state) {
+    state.PauseTiming();
+    run.step();
+    state.ResumeTiming();
+    erodeSoil(scene.model, w);
+    passes += w.erosion.iterations;
+    capped += w.erosion.converged ? 0 : 1;
+    moved += w.erosion.movedVolume;
+    tiles += loadedTiles(w.erosion);
+    sweeps += tileSweeps(w.erosion);
+    visits += nodeVisits(w.erosion);
+  }
+  other.report(state);
+  const double n = double(state.iterations());
+  state.counters["passes"] = passes / n;
+  state.counters["capped_frac"] = capped / n;
+  state.counters["moved_mm3"] = 1e9 * moved / n;
+  state.counters["tiles"] = tiles / n;          // loaded per step
+  state.counters["tile_sweeps"] = sweeps / n;   // taking part per step, summed over the passes
+  state.counters["node_visits"] = visits / n;   // looked at per step, summed over the passes
+}
+
 BENCHMARK(BM_ErosionDense)->ArgsProduct({{128, 512}, {1, 2}})->ArgNames({"n", "threads"})->UseRealTime();
 BENCHMARK(BM_ErosionSparse)->ArgsProduct({{128, 512}, {1, 2}})->ArgNames({"n", "threads"})->UseRealTime();
 BENCHMARK(BM_WheelRutStep)->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"parts", "threads"})->UseRealTime();
+BENCHMARK(BM_ErosionRig)
+    ->ArgsProduct({{5000, 10000}, {1, 2}})
+    ->ArgNames({"d_um", "threads"})
+    ->Iterations(2000)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ErosionScene)
+    ->ArgsProduct({{5000, 10000}, {1, 2}})
+    ->ArgNames({"d_um", "threads"})
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace scm::bench

@@ -17,7 +17,8 @@ struct DeformationOptions {
   bool erosion = true;           // eqs (12)-(13): slopes relax to the angle of repose
   int erosionMaxIterations = 50; // passes per step; what is left carries over
   double erosionTolerance = 0.01;  // converged when no excess exceeds this fraction of dz_limit
-  double erosionMargin = 0.05;     // region around each body's window that erodes [m]
+  double erosionMargin = 0.05;     // how far beyond a body's window erosion may reach [m]
+  int erosionTile = 16;             // nodes per side of erosion's tiles (even, 2..64)
   bool trackRuts = false;          // remember which body last lowered each node (multi-pass)
 };
 

@@ -1,55 +1,87 @@
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 #include "engine/step.hpp"
 
 namespace scm {
 namespace {
 
-bool overlaps(const kernels::Window& a, const kernels::Window& b) {
-  return a.i0 <= b.i0 + b.nx && b.i0 <= a.i0 + a.nx && a.j0 <= b.j0 + b.ny && b.j0 <= a.j0 + a.ny;
+bool contains(const kernels::Window& w, std::int64_t i, std::int64_t j) {
+  return i >= w.i0 && j >= w.j0 && i < w.i0 + w.nx && j < w.j0 + w.ny;
 }
 
-kernels::Window merged(const GridSpec& g, const kernels::Window& a, const kernels::Window& b) {
-  kernels::Window w = a;
-  w.i0 = std::min(a.i0, b.i0);
-  w.j0 = std::min(a.j0, b.j0);
-  w.nx = int(std::max(a.i0 + a.nx, b.i0 + b.nx) - w.i0);
-  w.ny = int(std::max(a.j0 + a.ny, b.j0 + b.ny) - w.j0);
-  w.x0 = g.x(w.i0);
-  w.y0 = g.y(w.j0);
-  return w;
-}
+// The terrain as erosion's tiles see it: offsets from the height field plus the base, in
+// units; held nodes (a body presses them or sits less than dz_limit above them). The domain
+// is the tiles on the grid within erosion_margin of a body's window: a tile outside is never
+// loaded and its nodes are held, so the active set (and its memory) stays near the bodies.
+class TerrainSource final : public kernels::ErosionSource {
+ public:
+  TerrainSource(const Model& m, const World& w, ErosionState& e, int tile) : m_(m), w_(w), e_(e), tile_(tile) {
+    flat_ = m.base.isFlat();
+    if (flat_) flatUnits_ = std::llround(m.base.height(0.0, 0.0) / HeightField::kUnit);
+    e_.block.resize(std::size_t(tile + 2) * std::size_t(tile + 2));
+  }
 
-// One region per body (its window grown by the margin), merged while any two overlap;
-// sorted so that regions are processed in a fixed order.
-void activeRegions(const Model& m, const World& w, std::vector<kernels::Window>& regions) {
-  regions.clear();
-  const int margin = int(std::ceil(m.options.soil.erosionMargin / m.grid.spacing));
-  for (const BodyScratch& s : w.scratch) {
-    const kernels::Window& b = s.field.win;
-    if (b.size() == 0) continue;
-    regions.push_back(windowFor(m.grid, b.x0, b.y0, b.x(b.nx - 1), b.y(b.ny - 1), margin));
+  // The base height of node (i, j) [units].
+  std::int64_t base(std::int64_t i, std::int64_t j) const {
+    return flat_ ? flatUnits_ : std::llround(m_.base.height(m_.grid.x(i), m_.grid.y(j)) / HeightField::kUnit);
   }
-  for (bool again = true; again;) {
-    again = false;
-    for (std::size_t a = 0; a < regions.size() && !again; ++a)
-      for (std::size_t c = a + 1; c < regions.size() && !again; ++c)
-        if (overlaps(regions[a], regions[c])) {
-          regions[a] = merged(m.grid, regions[a], regions[c]);
-          regions.erase(regions.begin() + std::ptrdiff_t(c));
-          again = true;
-        }
+
+  bool inDomain(std::int64_t ti, std::int64_t tj) const {
+    const std::int64_t i0 = ti * tile_, j0 = tj * tile_, i1 = i0 + tile_ - 1, j1 = j0 + tile_ - 1;
+    if (i1 < 0 || j1 < 0 || i0 >= m_.grid.nx || j0 >= m_.grid.ny) return false;
+    for (const kernels::Window& r : e_.reach)
+      if (r.size() > 0 && i0 < r.i0 + r.nx && r.i0 <= i1 && j0 < r.j0 + r.ny && r.j0 <= j1) return true;
+    return false;
   }
-  std::sort(regions.begin(), regions.end(),
-            [](const kernels::Window& a, const kernels::Window& b) { return std::tie(a.j0, a.i0) < std::tie(b.j0, b.i0); });
-}
+
+  bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) override {
+    if (!inDomain(ti, tj)) return false;
+    const int S = tile_ + 2;
+    const std::int64_t i0 = ti * tile_ - 1, j0 = tj * tile_ - 1;
+    w_.soil.readWindow(i0, j0, S, S, e_.block.data());
+    const bool open[4] = {inDomain(ti + 1, tj), inDomain(ti - 1, tj), inDomain(ti, tj + 1), inDomain(ti, tj - 1)};
+    // The nodes that take part: on the grid, in this tile or an open neighbour's.
+    const GridSpec& g = m_.grid;
+    const int xa = std::max<std::int64_t>(open[1] ? 0 : 1, -i0), xb = int(std::min<std::int64_t>(open[0] ? S : S - 1, g.nx - i0));
+    const int ya = std::max<std::int64_t>(open[3] ? 0 : 1, -j0), yb = int(std::min<std::int64_t>(open[2] ? S : S - 1, g.ny - j0));
+    std::fill(held, held + std::size_t(S) * std::size_t(S), std::uint8_t(1));
+    for (int y = ya; y < yb; ++y) {
+      const std::size_t r = std::size_t(y) * std::size_t(S);
+      for (int x = xa; x < xb; ++x) {
+        held[r + std::size_t(x)] = 0;
+        h[r + std::size_t(x)] = (flat_ ? flatUnits_ : base(i0 + x, j0 + y)) + e_.block[r + std::size_t(x)];
+      }
+    }
+    // Nodes a body holds.
+    for (std::size_t b = 0; b < e_.heldWindow.size(); ++b) {
+      const kernels::Window& hw = e_.heldWindow[b];
+      const std::int64_t ia = std::max<std::int64_t>(i0, hw.i0), ib = std::min<std::int64_t>(i0 + S, hw.i0 + hw.nx);
+      const std::int64_t ja = std::max<std::int64_t>(j0, hw.j0), jb = std::min<std::int64_t>(j0 + S, hw.j0 + hw.ny);
+      for (std::int64_t j = ja; j < jb; ++j)
+        for (std::int64_t i = ia; i < ib; ++i)
+          if (e_.held[b][hw.index(int(i - hw.i0), int(j - hw.j0))])
+            held[std::size_t(j - j0) * std::size_t(S) + std::size_t(i - i0)] = 1;
+    }
+    return true;
+  }
+
+ private:
+  const Model& m_;
+  const World& w_;
+  ErosionState& e_;
+  int tile_;
+  bool flat_ = true;
+  std::int64_t flatUnits_ = 0;
+};
 
 }  // namespace
 
-// Spec §6, (12)-(13): the union of the active regions relaxes towards the angle of repose;
-// nodes under a body are held by it and take no part.
+// Spec §6, (12)-(13): slopes relax towards the angle of repose, as an active set of tiles
+// that persists from step to step. Each step seeds it with the tiles where the bodies changed
+// the soil (the non-held neighbours of lowered nodes: where deposition puts soil) and where a
+// body let go of nodes it held; what a step leaves over the tolerance (its pass cap) seeds the
+// next. Nodes a body holds take no part.
 void erodeSoil(const Model& m, World& w) {
   ErosionState& e = w.erosion;
   e.iterations = 0;
@@ -57,45 +89,103 @@ void erodeSoil(const Model& m, World& w) {
   e.maxExcess = 0.0;
   e.movedVolume = 0.0;
   e.netUnits = 0;
+  e.tiles = e.tileSweeps = e.nodeVisits = 0;
   if (!m.options.deformation || !m.options.soil.erosion) return;
-  activeRegions(m, w, e.regions);
   kernels::ErosionOptions opt;
   opt.dzLimit = m.grid.spacing * std::tan(m.soil.repose);
   opt.tolerance = m.options.soil.erosionTolerance * opt.dzLimit;
   opt.maxIterations = m.options.soil.erosionMaxIterations;
-  const double cell = m.grid.spacing * m.grid.spacing;
-  for (const kernels::Window& r : e.regions) {
-    const std::size_t n = r.size();
-    e.h0.resize(n);
-    e.units.resize(n);
-    e.frozen.assign(n, 0);
-    w.soil.readWindow(r.i0, r.j0, r.nx, r.ny, e.units.data());
-    for (int lj = 0; lj < r.ny; ++lj)
-      for (int li = 0; li < r.nx; ++li) e.h0[r.index(li, lj)] = m.base.height(r.x(li), r.y(lj));
+  opt.tile = m.options.soil.erosionTile;
+  const std::int64_t T = opt.tile;
+  const std::size_t nb = w.scratch.size();
+
+  // What each body holds this step, and how far erosion may reach around it.
+  e.held.swap(e.heldLast);
+  e.heldWindow.swap(e.heldWindowLast);
+  e.held.resize(nb);
+  e.heldWindow.resize(nb);
+  e.reach.resize(nb);
+  const int margin = int(std::ceil(m.options.soil.erosionMargin / m.grid.spacing));
+  for (std::size_t b = 0; b < nb; ++b) {
+    const BodyScratch& s = w.scratch[b];
+    const kernels::Window& win = s.field.win;
+    const std::size_t n = std::min(win.size(), s.field.inside.size());
+    e.heldWindow[b] = win;
+    e.held[b].assign(win.size(), 0);
     // A node is held when a body presses it or sits less than dz_limit above it: soil
     // cannot flow into room the body occupies (behind a rolling wheel's lowest point the
     // gap is ~0, and refill there would be pressed again at once as a sliver of contact).
-    for (const BodyScratch& s : w.scratch) {
-      const kernels::Window& b = s.field.win;
-      for (std::size_t k = 0; k < b.size() && k < s.field.inside.size(); ++k) {
-        if (!s.field.inside[k] && !(s.field.zb[k] - s.field.h[k] < opt.dzLimit)) continue;
-        const std::int64_t i = b.i0 + b.li(k) - r.i0, j = b.j0 + b.lj(k) - r.j0;
-        if (i >= 0 && j >= 0 && i < r.nx && j < r.ny) e.frozen[r.index(int(i), int(j))] = 1;
+    for (std::size_t k = 0; k < n; ++k)
+      e.held[b][k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < opt.dzLimit;
+    kernels::Window& r = e.reach[b];
+    r = win;
+    if (win.size() > 0) r.i0 -= margin, r.j0 -= margin, r.nx += 2 * margin, r.ny += 2 * margin;
+  }
+
+  // Seeds: what the last step left unsettled, the nodes the bodies deposited on (the free
+  // 8-neighbours of lowered nodes), the nodes a body let go of.
+  kernels::ErosionSeeds& seeds = e.scratch.seeds;
+  seeds.clear();
+  seeds.nodes.assign(e.carry.begin(), e.carry.end());
+  for (std::size_t b = 0; b < nb; ++b) {
+    const BodyScratch& s = w.scratch[b];
+    const kernels::Window& win = e.heldWindow[b];
+    const std::vector<std::uint8_t>& held = e.held[b];
+    if (s.lowered.size() == win.size()) {
+      // A free node with a lowered one among its 8 neighbours: OR the three rows around, then
+      // the three columns.
+      std::vector<std::uint8_t>& column = e.rowScratch;
+      column.resize(std::size_t(win.nx) + 2);
+      for (int lj = 0; lj < win.ny; ++lj) {
+        const std::uint8_t* mid = &s.lowered[win.index(0, lj)];
+        const std::uint8_t* lo = lj > 0 ? mid - win.nx : mid;
+        const std::uint8_t* hi = lj + 1 < win.ny ? mid + win.nx : mid;
+        column[0] = column[std::size_t(win.nx) + 1] = 0;
+        for (int li = 0; li < win.nx; ++li) column[std::size_t(li) + 1] = std::uint8_t(lo[li] | mid[li] | hi[li]);
+        const std::uint8_t* rowHeld = &held[win.index(0, lj)];
+        for (int li = 0; li < win.nx; ++li)
+          if (!rowHeld[li] && (column[std::size_t(li)] | column[std::size_t(li) + 1] | column[std::size_t(li) + 2]))
+            seeds.nodes.push_back({win.i0 + li, win.j0 + lj});
       }
     }
-    e.before = e.units;
-    const kernels::ErosionReport rep = kernels::erode(r, e.units, e.h0, e.frozen, HeightField::kUnit, opt, e.scratch);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (e.units[k] == e.before[k]) continue;
-      e.netUnits += e.units[k] - e.before[k];
-      if (m.options.soil.trackRuts) w.ruts.added(r.i0 + r.li(k), r.j0 + r.lj(k), e.units[k] - e.before[k]);
-      w.soil.setOffset(r.i0 + r.li(k), r.j0 + r.lj(k), std::int32_t(e.units[k]));
+    if (b < e.heldLast.size()) {
+      const kernels::Window& last = e.heldWindowLast[b];
+      const std::vector<std::uint8_t>& was = e.heldLast[b];
+      for (int lj = 0; lj < last.ny; ++lj)
+        for (int li = 0; li < last.nx; ++li) {
+          if (!was[last.index(li, lj)]) continue;
+          const std::int64_t i = last.i0 + li, j = last.j0 + lj;
+          if (contains(win, i, j) && held[win.index(int(i - win.i0), int(j - win.j0))]) continue;
+          seeds.nodes.push_back({i, j});
+        }
     }
-    e.iterations = std::max(e.iterations, rep.iterations);
-    e.converged = e.converged && rep.converged;
-    e.maxExcess = std::max(e.maxExcess, rep.maxExcess);
-    e.movedVolume += double(rep.movedUnits) * HeightField::kUnit * cell;
   }
+
+  TerrainSource source(m, w, e, opt.tile);
+  const kernels::ErosionReport rep = kernels::relax(e.scratch.tiles, seeds, source, HeightField::kUnit, opt);
+  const kernels::ErosionTiles& tiles = e.scratch.tiles;
+  e.carry.assign(tiles.unsettled().begin(), tiles.unsettled().end());
+
+  // Write back the nodes that changed.
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    const kernels::ErosionTileKey& key = tiles.key(t);
+    for (int y = 0; y < opt.tile; ++y)
+      for (int x = 0; x < opt.tile; ++x) {
+        const std::int64_t d = tiles.change(t, x, y);
+        if (d == 0) continue;
+        const std::int64_t i = key.ti * T + x, j = key.tj * T + y;
+        e.netUnits += d;
+        if (m.options.soil.trackRuts) w.ruts.added(i, j, d);
+        w.soil.setOffset(i, j, std::int32_t(tiles.height(t, x, y) - source.base(i, j)));
+      }
+  }
+  e.iterations = rep.iterations;
+  e.converged = rep.converged;
+  e.maxExcess = rep.maxExcess;
+  e.tiles = rep.tiles;
+  e.tileSweeps = rep.tileSweeps;
+  e.nodeVisits = rep.nodeVisits;
+  e.movedVolume = double(rep.movedUnits) * HeightField::kUnit * m.grid.spacing * m.grid.spacing;
   w.erodedMovedTotal += e.movedVolume;
   w.erodedNetUnits += e.netUnits;
 }

@@ -50,18 +50,25 @@ struct BodyScratch {
   kernels::Window shearWindow;
 };
 
-// The erosion pass's buffers and what its last step did.
+// The erosion pass's buffers (reused from step to step) and what its last step did.
 struct ErosionState {
-  std::vector<kernels::Window> regions;  // merged active regions this step
-  std::vector<std::int64_t> units, before;
-  std::vector<double> h0;
-  std::vector<std::uint8_t> frozen;
-  kernels::ErosionScratch scratch;
-  int iterations = 0;          // largest pass count over the regions this step
-  bool converged = true;       // every region converged this step
+  kernels::ErosionScratch scratch;                   // the tiles of a step and its seeds
+  std::vector<kernels::ErosionNode> carry;           // nodes the last step left unsettled (seeds of the next)
+  // Per body: the nodes it holds (presses, or sits less than dz_limit above) over its window,
+  // this step and the last (a node it lets go of is a seed).
+  std::vector<std::vector<std::uint8_t>> held, heldLast;
+  std::vector<kernels::Window> heldWindow, heldWindowLast;
+  std::vector<kernels::Window> reach;                // per body: its window grown by erosion_margin
+  std::vector<std::int64_t> block;                   // one tile's offsets as read [units]
+  std::vector<std::uint8_t> rowScratch;              // one row of a window
+  int iterations = 0;          // passes this step
+  bool converged = true;       // nothing over the tolerance left this step
   double maxExcess = 0.0;      // largest remaining excess [m]
   double movedVolume = 0.0;    // volume transferred this step [m^3]
-  std::int64_t netUnits = 0;   // change of the regions' total this step (0: exact)
+  std::int64_t netUnits = 0;   // change of the soil's total this step (0: exact)
+  std::size_t tiles = 0;       // tiles loaded this step
+  std::size_t tileSweeps = 0;  // tiles taking part this step, summed over its passes
+  std::size_t nodeVisits = 0;  // nodes looked at this step, summed over its passes
 };
 
 // Multi-pass bookkeeping: which body last lowered each node, the soil added (deposited or

@@ -287,6 +287,9 @@ ModelOptions readOptions(const JsonNode& o) {
   opt.soil.erosionMaxIterations = o.integer("erosion_max_iterations", opt.soil.erosionMaxIterations, 0, 1000000);
   opt.soil.erosionTolerance = o.positive("erosion_tolerance", opt.soil.erosionTolerance);
   opt.soil.erosionMargin = o.number("erosion_margin", opt.soil.erosionMargin);
+  opt.soil.erosionTile = o.integer("erosion_tile", opt.soil.erosionTile, 2, 64);
+  if (opt.soil.erosionTile % 2 != 0)
+    throwInput(o.file, o.field("erosion_tile"), std::to_string(opt.soil.erosionTile), "must be even");
   opt.soil.trackRuts = o.boolean("track_ruts", false);
   if (opt.soil.erosionMargin < 0)
     throwInput(o.file, o.field("erosion_margin"), formatValue(opt.soil.erosionMargin), "must be >= 0 m");

@@ -1,12 +1,17 @@
 // Erosion to the angle of repose (spec §6, eqs (12)-(13)): exact volume, converged slopes
-// within the limit, frozen nodes untouched, deterministic over threads.
+// within the limit, frozen nodes untouched, deterministic over threads; the active set of
+// tiles (only what changed is looked at, what is left carries over) in the kernel and in the
+// engine behind a rolling wheel.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <random>
 
+#include "engine/mesh_generators.hpp"
+#include "engine/press.hpp"
 #include "kernels/erosion.hpp"
 
 using scm::kernels::ErosionOptions;
@@ -54,6 +59,47 @@ ErosionOptions options(double d, double reposeDeg, int cap) {
   o.maxIterations = cap;
   return o;
 }
+
+// A 20 mm rut with steep walls across an n x n region of rough soil.
+Field rut(int n, double d) {
+  Field f = field(n, d);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::int64_t> rough(-100000, 100000);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) f.units[f.w.index(i, j)] = (std::abs(j - n / 2) < n / 8 ? -2000000 : 0) + rough(rng);
+  return f;
+}
+
+// The field as a tile source for kernels::relax (nodes beyond it held), and the writing back.
+struct FieldSource final : scm::kernels::ErosionSource {
+  const Field& f;
+  int tile;
+  FieldSource(const Field& field, int t) : f(field), tile(t) {}
+  bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) override {
+    if (ti < 0 || tj < 0 || ti * tile >= f.w.nx || tj * tile >= f.w.ny) return false;
+    const int S = tile + 2;
+    for (int y = 0; y < S; ++y)
+      for (int x = 0; x < S; ++x) {
+        const std::int64_t i = ti * tile - 1 + x, j = tj * tile - 1 + y;
+        const bool in = i >= 0 && j >= 0 && i < f.w.nx && j < f.w.ny;
+        h[y * S + x] = in ? f.units[f.w.index(int(i), int(j))] : 0;
+        held[y * S + x] = !in;
+      }
+    return true;
+  }
+};
+
+void writeBack(const scm::kernels::ErosionTiles& tiles, Field& f) {
+  const int T = tiles.tile();
+  for (std::size_t t = 0; t < tiles.size(); ++t)
+    for (int y = 0; y < T; ++y)
+      for (int x = 0; x < T; ++x) {
+        const std::int64_t i = tiles.key(t).ti * T + x, j = tiles.key(t).tj * T + y;
+        if (i < f.w.nx && j < f.w.ny) f.units[f.w.index(int(i), int(j))] += tiles.change(t, x, y);
+      }
+}
+
+std::int64_t total(const Field& f) { return std::accumulate(f.units.begin(), f.units.end(), std::int64_t(0)); }
 
 }  // namespace
 
@@ -130,4 +176,203 @@ TEST(Erosion, OneAndTwoThreadsGiveTheSameTerrain) {
     return f.units;
   };
   EXPECT_EQ(run(1), run(2));
+}
+
+TEST(Erosion, RedBlackSettlesARutInFewerPassesThanJacobi) {
+  // The same rut relaxed to the same tolerance by the reference Jacobi passes and by the
+  // tiled red-black passes: both exact, both within the limit, red-black in fewer passes.
+  const ErosionOptions o = options(0.005, 24.8, 100000);
+  Field jacobi = rut(96, 0.005), redBlack = jacobi;
+  const std::int64_t before = total(jacobi);
+  scm::kernels::ErosionScratch s;
+  const auto rj = scm::kernels::erodeJacobi(jacobi.w, jacobi.units, jacobi.h0, jacobi.frozen, kUnit, o, s);
+  const auto rb = scm::kernels::erode(redBlack.w, redBlack.units, redBlack.h0, redBlack.frozen, kUnit, o, s);
+  std::printf("rut settled: Jacobi %d passes, red-black %d passes (%zu node visits)\n", rj.iterations, rb.iterations,
+              rb.nodeVisits);
+  ASSERT_TRUE(rj.converged);
+  ASSERT_TRUE(rb.converged);
+  EXPECT_EQ(total(jacobi), before);
+  EXPECT_EQ(total(redBlack), before);
+  EXPECT_LE(steepest(jacobi), o.dzLimit + o.tolerance + kUnit);
+  EXPECT_LE(steepest(redBlack), o.dzLimit + o.tolerance + kUnit);
+  EXPECT_LT(rb.iterations, rj.iterations);
+}
+
+TEST(Erosion, EveryTileSizeSettlesTheRut) {
+  for (int tile : {2, 4, 8, 16, 32, 64}) {
+    ErosionOptions o = options(0.005, 24.8, 100000);
+    o.tile = tile;
+    Field f = rut(70, 0.005);  // not a multiple of the tile: partial tiles at the far edges
+    const std::int64_t before = total(f);
+    scm::kernels::ErosionScratch s;
+    const auto rep = scm::kernels::erode(f.w, f.units, f.h0, f.frozen, kUnit, o, s);
+    EXPECT_TRUE(rep.converged) << "tile " << tile;
+    EXPECT_EQ(total(f), before) << "tile " << tile;
+    EXPECT_LE(steepest(f), o.dzLimit + o.tolerance + kUnit) << "tile " << tile;
+  }
+}
+
+TEST(Erosion, OnlyTheTilesAroundAChangeAreLoaded) {
+  // A settled (flat) 256 x 256 field and one 40 mm spike, seeded as a changed node: the heap
+  // it leaves settles, and only the tiles it reaches are loaded, not the 256 of the field.
+  Field f = field(256, 0.005);
+  f.units[f.w.index(100, 150)] = 4000000;
+  ErosionOptions o = options(f.w.d, 30, 100000);
+  o.tile = 16;
+  scm::kernels::ErosionTiles tiles;
+  scm::kernels::ErosionSeeds seeds;
+  seeds.nodes.push_back({100, 150});
+  FieldSource source(f, o.tile);
+  const auto rep = scm::kernels::relax(tiles, seeds, source, kUnit, o);
+  writeBack(tiles, f);
+  EXPECT_TRUE(rep.converged);
+  EXPECT_EQ(total(f), 4000000);
+  EXPECT_LE(steepest(f), o.dzLimit + o.tolerance + kUnit);
+  EXPECT_LE(rep.tiles, 9u);  // the spike's tile and its neighbours: the heap is ~12 nodes across
+  EXPECT_LT(rep.nodeVisits, std::size_t(rep.iterations) * 9 * 256);  // not every node of every tile, every pass
+}
+
+TEST(Erosion, WhatTheCapLeavesCarriesOverToTheNextCall) {
+  Field f = field(128, 0.005);
+  for (int j = 60; j < 64; ++j)
+    for (int i = 60; i < 64; ++i) f.units[f.w.index(i, j)] = 3000000;  // a 30 mm block
+  ErosionOptions o = options(f.w.d, 30, 3);
+  scm::kernels::ErosionTiles tiles;
+  scm::kernels::ErosionSeeds seeds;
+  for (int j = 60; j < 64; ++j)
+    for (int i = 60; i < 64; ++i) seeds.nodes.push_back({i, j});
+  FieldSource source(f, o.tile);
+  int calls = 0;
+  for (bool converged = false; !converged && calls < 10000; ++calls) {
+    const auto rep = scm::kernels::relax(tiles, seeds, source, kUnit, o);
+    writeBack(tiles, f);
+    converged = rep.converged;
+    if (!converged) {
+      EXPECT_EQ(rep.iterations, 3);
+      EXPECT_FALSE(tiles.unsettled().empty());
+    }
+    seeds.nodes.assign(tiles.unsettled().begin(), tiles.unsettled().end());
+  }
+  EXPECT_GT(calls, 1);
+  EXPECT_TRUE(tiles.unsettled().empty());
+  EXPECT_EQ(total(f), 16 * 3000000);
+  EXPECT_LE(steepest(f), o.dzLimit + o.tolerance + kUnit);
+}
+
+namespace {
+
+scm::Model wheelModel(double d) {
+  scm::Model m;
+  m.soil.n = 0.63;
+  m.soil.kc = 2370;
+  m.soil.kphi = 63000;
+  m.soil.c = 880;
+  m.soil.phi = m.soil.repose = 24.8 * std::numbers::pi / 180;
+  m.grid.spacing = d;
+  m.grid.nx = std::int64_t(1.2 / d) + 1;
+  m.grid.ny = std::int64_t(0.5 / d) + 1;
+  m.grid.x0 = -0.6;
+  m.grid.y0 = -0.25;
+  return m;
+}
+
+// A wheel (r 0.15 m, b 0.1 m) at slip 0.2, lowered 20 mm below touching, rolling along +x.
+scm::World rollWheel(const scm::Model& m, int steps) {
+  scm::World w;
+  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+  scm::Pose p;
+  p.position = {-0.4, 0.0, 0.15};
+  scm::runPress(m, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05)},
+                0.01, steps);
+  return w;
+}
+
+// Largest 4-neighbour difference [m] between nodes the body does not hold (over the touched
+// nodes and their neighbours).
+double steepestFree(const scm::Model& m, const scm::World& w) {
+  const scm::ErosionState& e = w.erosion;
+  auto held = [&](std::int64_t i, std::int64_t j) {
+    for (std::size_t b = 0; b < e.held.size(); ++b) {
+      const scm::kernels::Window& hw = e.heldWindow[b];
+      if (i >= hw.i0 && j >= hw.j0 && i < hw.i0 + hw.nx && j < hw.j0 + hw.ny &&
+          e.held[b][hw.index(int(i - hw.i0), int(j - hw.j0))])
+        return true;
+    }
+    return false;
+  };
+  double worst = 0.0;
+  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+    if (held(i, j)) return;
+    for (auto [di, dj] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+      const std::int64_t ni = i + di, nj = j + dj;
+      if (ni < 0 || nj < 0 || ni >= m.grid.nx || nj >= m.grid.ny || held(ni, nj)) continue;
+      worst = std::max(worst, std::abs(scm::HeightField::toMetres(u) - scm::HeightField::toMetres(w.soil.offset(ni, nj))));
+    }
+  });
+  return worst;
+}
+
+}  // namespace
+
+TEST(Erosion, EverySlopeTheWheelLeavesIsWithinTheLimit) {
+  // With a cap it never reaches, erosion converges every step: then no two free neighbours,
+  // near the wheel or far behind it, differ by more than dz_limit plus the tolerance. Only
+  // seeding what changed (deposits, nodes let go of) must find every slope that needs it.
+  scm::Model m = wheelModel(0.005);
+  m.options.soil.erosionMaxIterations = 1000000;
+  const scm::World w = rollWheel(m, 300);
+  const double limit = m.grid.spacing * std::tan(m.soil.repose);
+  EXPECT_TRUE(w.erosion.converged);
+  EXPECT_GT(w.erodedMovedTotal, 0.0);
+  EXPECT_EQ(w.erodedNetUnits, 0);
+  const double worst = steepestFree(m, w);
+  std::printf("steepest free step %.4f mm, limit %.4f mm + tolerance %.4f mm\n", 1e3 * worst, 1e3 * limit, 10 * limit);
+  EXPECT_LE(worst, 1.01 * limit + scm::HeightField::kUnit);
+}
+
+TEST(Erosion, WhatAWheelLeavesUnsettledKeepsRelaxingAfterItLeaves) {
+  // Two passes per step leave the rut walls unsettled; the wheel then rises clear of the soil
+  // and the soil goes on settling from step to step, by itself, until nothing is over.
+  scm::Model m = wheelModel(0.005);
+  m.options.soil.erosionMaxIterations = 2;
+  m.options.soil.erosionMargin = 1.0;  // reach the whole terrain
+  scm::World w = rollWheel(m, 200);
+  ASSERT_FALSE(w.erosion.converged);
+  const double limit = m.grid.spacing * std::tan(m.soil.repose);
+  scm::Pose up = w.bodies[0].pose();
+  up.position.z() += 1.0;
+  int steps = 0;
+  while (!w.erosion.converged && steps < 20000) {
+    scm::runPress(m, w, {scm::Trajectory::constant(up, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())}, 0.01, 1);
+    ++steps;
+  }
+  std::printf("settled %d steps after the wheel rose\n", steps);
+  EXPECT_TRUE(w.erosion.converged);
+  EXPECT_GT(steps, 1);
+  EXPECT_EQ(w.erodedNetUnits, 0);
+  EXPECT_LE(steepestFree(m, w), 1.01 * limit + scm::HeightField::kUnit);
+}
+
+TEST(Erosion, OneAndTwoThreadsGiveTheSameRut) {
+  // The engine's erosion behind a rolling wheel, with tiles small enough that the passes run
+  // as parallel tasks: the same terrain and the same passes, step by step.
+  auto run = [](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    scm::Model m = wheelModel(0.005);
+    m.options.soil.erosionTile = 2;
+    scm::World w;
+    w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+    scm::Pose p;
+    p.position = {-0.4, 0.0, 0.15};
+    const scm::PressResult r = scm::runPress(
+        m, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05)},
+        0.01, 150);
+    std::vector<std::int64_t> soil;
+    w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) { soil.insert(soil.end(), {i, j, u}); });
+    return std::pair{soil, r.erosionPasses};
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_GT(*std::max_element(one.second.begin(), one.second.end()), 0);
 }
