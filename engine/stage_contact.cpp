@@ -68,7 +68,7 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   // Check after the stage: a non-finite node force becomes a counted warning, not a NaN
   // resultant that spreads into the driver.
   for (std::uint32_t k : s.patches.order) {
-    if (!s.force[k].allFinite()) {
+    if (!s.force[k].allFinite() || !std::isfinite(s.field.zcell[k])) {  // a NaN force or contact point
       if (out.nonFinite++ == 0) out.firstNonFinite = k;
     }
     out.maxSinkage = std::max(out.maxSinkage, s.field.h0[k] - s.field.zcell[k]);
@@ -76,7 +76,7 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   if (out.nonFinite > 0) {
     kernels::Wrench clean;
     for (std::uint32_t k : s.patches.order) {
-      if (!s.force[k].allFinite()) s.force[k].setZero();
+      if (!s.force[k].allFinite() || !std::isfinite(s.field.zcell[k])) s.force[k].setZero();
       const Eigen::Vector3d x(s.field.win.x(s.field.win.li(k)), s.field.win.y(s.field.win.lj(k)), s.field.zcell[k]);
       clean.force += s.force[k];
       if (x.allFinite()) clean.moment += (x - motion.reference).cross(s.force[k]);

@@ -117,9 +117,13 @@ void erodeSoil(const Model& m, World& w) {
     // gap is ~0, and refill there would be pressed again at once as a sliver of contact).
     for (std::size_t k = 0; k < n; ++k)
       e.held[b][k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < opt.dzLimit;
+    // A body that lifts clear of the soil has an empty window; its reach stays where it last
+    // touched, so what it left unsettled goes on relaxing there.
     kernels::Window& r = e.reach[b];
-    r = win;
-    if (win.size() > 0) r.i0 -= margin, r.j0 -= margin, r.nx += 2 * margin, r.ny += 2 * margin;
+    if (win.size() > 0) {
+      r = win;
+      r.i0 -= margin, r.j0 -= margin, r.nx += 2 * margin, r.ny += 2 * margin;
+    }
   }
 
   // Seeds: what the last step left unsettled, the nodes the bodies deposited on (the free

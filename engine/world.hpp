@@ -60,7 +60,7 @@ struct ErosionState {
   // this step and the last (a node it lets go of is a seed).
   std::vector<std::vector<std::uint8_t>> held, heldLast;
   std::vector<kernels::Window> heldWindow, heldWindowLast;
-  std::vector<kernels::Window> reach;                // per body: its window grown by erosion_margin
+  std::vector<kernels::Window> reach;                // per body: its last non-empty window grown by erosion_margin
   std::vector<std::int64_t> block;                   // one tile's offsets as read [units]
   std::vector<std::uint8_t> rowScratch;              // one row of a window
   int iterations = 0;          // passes this step

@@ -674,6 +674,8 @@ void Tracer::centroids() {
         f_.zcell[n] = T.flat ? T.z[0] : T.zAt(x);
         f_.ncell[n] = rc_.soilNormal(s_.cellTri[n]);
       }
+      // Nothing found over the part (the node's own ray missed too): no height to press with.
+      if (!std::isfinite(f_.zcell[n])) f_.area[n] = 0.0;
     }
   }
 }
@@ -762,6 +764,7 @@ TraceReport Tracer::run() {
           if (a2 >= 0 && b2 >= 0 && a2 < nx && b2 < ny && f_.inside[w_.index(a2, b2)]) candidate = true;
         }
       if (!candidate) a = 0.0, s_.len[k] = 0.0;
+      if (a < 1e-9) a = 0.0;  // a rounding sliver: no ray can find the body over it
       f_.area[k] = a * cell;
       f_.contour[k] = s_.len[k];
       f_.zcell[k] = f_.zb[k];
