@@ -2,6 +2,7 @@
 // The undisturbed base surface h0(x, y) (spec §1): a flat plane or a DEM sampled
 // bilinearly. The DEM may be much coarser than the soil grid.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace scm {
@@ -21,8 +22,10 @@ class BaseSurface {
 
   // Bilinear inside the DEM; clamped to the edge samples outside it.
   double height(double x, double y) const;
-  // An upper bound of the height over [xlo, xhi] x [ylo, yhi] [m]: the highest DEM sample of
-  // the cells the rectangle touches (bilinear never exceeds its corners).
+  // out[k] = height(x0 + (i0 + k) dx, y) for k in [0, n), to rounding (the row's part and
+  // each DEM cell's ends done once).
+  void heightRow(double x0, double dx, std::int64_t i0, int n, double y, double* out) const;
+  // The highest height over [xlo, xhi] x [ylo, yhi] [m] (exact for the bilinear surface).
   double maxOver(double xlo, double ylo, double xhi, double yhi) const;
   bool isFlat() const { return grid_.z.empty(); }
   const ElevationGrid& grid() const { return grid_; }

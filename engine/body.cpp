@@ -57,6 +57,8 @@ Body::Body(std::string name, TriangleMesh mesh, double mu, double vEps)
     localBoxes_.push_back(b);
   }
   worldBoxes_.resize(localBoxes_.size());
+  worldCentres_.resize(localBoxes_.size());
+  worldAxes_.resize(localBoxes_.size());
   setPose(Pose{});
 }
 
@@ -73,22 +75,38 @@ void Body::setPose(const Pose& p) {
     const Eigen::Vector3d centre = pose_.position + R * (0.5 * (localBoxes_[c].lo + localBoxes_[c].hi));
     const Eigen::Vector3d half = A * (0.5 * (localBoxes_[c].hi - localBoxes_[c].lo));
     worldBoxes_[c] = {centre - half, centre + half};
+    worldCentres_[c] = centre;
+    worldAxes_[c] = R * (0.5 * (localBoxes_[c].hi - localBoxes_[c].lo)).asDiagonal();
     lo_ = lo_.cwiseMin(worldBoxes_[c].lo);
     hi_ = hi_.cwiseMax(worldBoxes_[c].hi);
   }
 }
 
-bool Body::boundsBelow(double zcut, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const {
-  lo = Eigen::Vector2d::Constant(1e300);
-  hi = Eigen::Vector2d::Constant(-1e300);
-  bool any = false;
-  for (const Box& b : worldBoxes_) {
-    if (!(b.lo.z() < zcut)) continue;
-    any = true;
+void Body::clipBelow(std::size_t c, double z, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const {
+  const Box& b = worldBoxes_[c];
+  if (b.hi.z() <= z) {  // all of it below
     lo = lo.cwiseMin(b.lo.head<2>());
     hi = hi.cwiseMax(b.hi.head<2>());
+    return;
   }
-  return any;
+  const Eigen::Vector3d& o = worldCentres_[c];
+  const Eigen::Matrix3d& A = worldAxes_[c];
+  Eigen::Vector3d corner[8];
+  for (int k = 0; k < 8; ++k)
+    corner[k] = o + A.col(0) * ((k & 1) ? 1.0 : -1.0) + A.col(1) * ((k & 2) ? 1.0 : -1.0) + A.col(2) * ((k & 4) ? 1.0 : -1.0);
+  auto add = [&](const Eigen::Vector3d& p) {
+    lo = lo.cwiseMin(p.head<2>());
+    hi = hi.cwiseMax(p.head<2>());
+  };
+  for (int k = 0; k < 8; ++k) {
+    if (corner[k].z() <= z) add(corner[k]);
+    for (int axis = 0; axis < 3; ++axis) {  // each edge once: from the corner with bit `axis` clear
+      const int e = k | (1 << axis);
+      if (e == k) continue;
+      const double za = corner[k].z() - z, zb = corner[e].z() - z;
+      if ((za < 0) != (zb < 0)) add(corner[k] + (za / (za - zb)) * (corner[e] - corner[k]));
+    }
+  }
 }
 
 kernels::RayFrame Body::rayFrame() const {

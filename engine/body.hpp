@@ -41,9 +41,25 @@ class Body {
   // World-space axis-aligned bounds of the posed mesh [m] (the union of its clusters').
   Eigen::Vector3d worldLower() const { return lo_; }
   Eigen::Vector3d worldUpper() const { return hi_; }
-  // The horizontal bounds of the parts of the body that reach below height zcut [m]: the
-  // only place where it can press soil no higher than zcut. False when no part does.
-  bool boundsBelow(double zcut, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const;
+  // The horizontal bounds of the parts of the body that reach below the soil's highest
+  // [m]: the only place where it can press soil. zcut(xlo, ylo, xhi, yhi) gives the height
+  // the soil can reach over a box [m]; each cluster's turned box is cut at the height over
+  // its own footprint, so a wheel's window is the part of the rim below it. False when no
+  // part reaches below.
+  template <class ZCut>
+  bool boundsBelow(ZCut&& zcut, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const {
+    lo = Eigen::Vector2d::Constant(1e300);
+    hi = Eigen::Vector2d::Constant(-1e300);
+    bool any = false;
+    for (std::size_t c = 0; c < worldBoxes_.size(); ++c) {
+      const Box& b = worldBoxes_[c];
+      const double z = zcut(b.lo.x(), b.lo.y(), b.hi.x(), b.hi.y());
+      if (!(b.lo.z() < z)) continue;
+      any = true;
+      clipBelow(c, z, lo, hi);
+    }
+    return any;
+  }
   kernels::RayFrame rayFrame() const;
   const kernels::SurfaceMesh& surface() const { return surface_; }
 
@@ -59,7 +75,11 @@ class Body {
   std::string name_;
   TriangleMesh mesh_;
   kernels::SurfaceMesh surface_;
+  // Grows [lo, hi] by the horizontal bounds of cluster c's turned box below height z.
+  void clipBelow(std::size_t c, double z, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const;
   std::vector<Box> localBoxes_, worldBoxes_;
+  std::vector<Eigen::Vector3d> worldCentres_;  // per cluster: its box's centre, world [m]
+  std::vector<Eigen::Matrix3d> worldAxes_;     // per cluster: its box's half-axes as columns, world [m]
   std::vector<Eigen::Vector3d> localNormals_;
   std::unique_ptr<kernels::RayCaster> caster_;
   Pose pose_;

@@ -7,10 +7,14 @@ namespace scm {
 // Spec §6: every node whose centre is under the body and below the soil is lowered to the
 // body; with deposition on, the removed soil goes to the border nodes, eqs (8)-(11). A
 // node's height stands for its whole dual cell, so volumes are units x d^2 (one
-// quadrature) and removal equals deposition exactly.
-void displaceSoil(const Model& m, World& w, std::size_t b) {
+// quadrature) and removal equals deposition exactly. This part only reads the terrain (the
+// window gathered by the footprint) and writes the body's own scratch, so bodies with
+// disjoint windows plan in parallel; commitDisplacement writes the terrain.
+void planDisplacement(const Model& m, World& w, std::size_t b) {
   BodyScratch& s = w.scratch[b];
   BodyContact& out = w.contacts[b];
+  s.removedTotal = 0;
+  s.depositGiven = false;
   if (!m.options.deformation) return;
   const kernels::Window& win = s.field.win;
   const std::size_t n = win.size();
@@ -27,11 +31,13 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
     s.removed[k] = s.units[k] - target;
     removedTotal += s.removed[k];
   }
+  s.removedTotal = removedTotal;
   if (removedTotal == 0) return;
+  out.displacedVolume = double(removedTotal) * HeightField::kUnit * cell;
 
   const DeformationOptions& opt = m.options.soil;
   if (opt.deposition) {
-    const StageClock clock(w.timing.deposition);
+    const StageClock clock(s.timing.deposition);
     s.deposit.assign(n, 0);
     // Soil is not deposited where the body is about to press it again: a border node takes
     // deposit only where the body is at least d tan(repose) above it (behind a rolling
@@ -42,7 +48,25 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
     const std::int64_t given = kernels::depositDisplaced(win, s.lowered, s.room, s.removed, s.field.ncell,
                                                          opt.exponent, s.deposition, s.deposit);
     // No border node inside the terrain (a body over its edge): keep the soil where it is.
-    if (given != removedTotal) return;
+    s.depositGiven = given == removedTotal;
+    if (!s.depositGiven) {
+      s.removedTotal = 0;
+      out.displacedVolume = 0.0;
+      return;
+    }
+    out.depositedVolume = double(given) * HeightField::kUnit * cell;
+  }
+}
+
+// Writes what planDisplacement decided into the terrain (and the rut ledger), in body order.
+void commitDisplacement(const Model& m, World& w, std::size_t b) {
+  BodyScratch& s = w.scratch[b];
+  const BodyContact& out = w.contacts[b];
+  if (s.removedTotal == 0) return;
+  const kernels::Window& win = s.field.win;
+  const std::size_t n = win.size();
+  const DeformationOptions& opt = m.options.soil;
+  if (s.depositGiven) {
     for (std::size_t k = 0; k < n; ++k) {
       if (s.deposit[k] == 0) continue;
       if (opt.trackRuts) w.ruts.added(win.i0 + win.li(k), win.j0 + win.lj(k), s.deposit[k]);
@@ -50,7 +74,6 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
       w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
       s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
     }
-    out.depositedVolume = double(given) * HeightField::kUnit * cell;
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (!s.lowered[k]) continue;
@@ -59,7 +82,6 @@ void displaceSoil(const Model& m, World& w, std::size_t b) {
     w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
     s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
   }
-  out.displacedVolume = double(removedTotal) * HeightField::kUnit * cell;
   w.displacedTotal += out.displacedVolume;
   w.depositedTotal += out.depositedVolume;
 }

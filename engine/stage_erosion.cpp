@@ -22,9 +22,10 @@ class TerrainSource final : public kernels::ErosionSource {
     e_.block.resize(std::size_t(tile + 2) * std::size_t(tile + 2));
   }
 
-  // The base height of node (i, j) [units].
-  std::int64_t base(std::int64_t i, std::int64_t j) const {
-    return flat_ ? flatUnits_ : std::llround(m_.base.height(m_.grid.x(i), m_.grid.y(j)) / HeightField::kUnit);
+  // Heights [m] to units, rounded half away from zero (as llround, without the call).
+  static std::int64_t toUnits(double z) {
+    const double u = z / HeightField::kUnit;
+    return std::int64_t(u + (u >= 0.0 ? 0.5 : -0.5));
   }
 
   bool inDomain(std::int64_t ti, std::int64_t tj) const {
@@ -46,11 +47,13 @@ class TerrainSource final : public kernels::ErosionSource {
     const int xa = std::max<std::int64_t>(open[1] ? 0 : 1, -i0), xb = int(std::min<std::int64_t>(open[0] ? S : S - 1, g.nx - i0));
     const int ya = std::max<std::int64_t>(open[3] ? 0 : 1, -j0), yb = int(std::min<std::int64_t>(open[2] ? S : S - 1, g.ny - j0));
     std::fill(held, held + std::size_t(S) * std::size_t(S), std::uint8_t(1));
+    e_.baseRow.resize(std::size_t(S));
     for (int y = ya; y < yb; ++y) {
       const std::size_t r = std::size_t(y) * std::size_t(S);
+      if (!flat_) m_.base.heightRow(g.x0, g.spacing, i0 + xa, xb - xa, g.y(j0 + y), e_.baseRow.data());
       for (int x = xa; x < xb; ++x) {
         held[r + std::size_t(x)] = 0;
-        h[r + std::size_t(x)] = (flat_ ? flatUnits_ : base(i0 + x, j0 + y)) + e_.block[r + std::size_t(x)];
+        h[r + std::size_t(x)] = (flat_ ? flatUnits_ : toUnits(e_.baseRow[std::size_t(x - xa)])) + e_.block[r + std::size_t(x)];
       }
     }
     // Nodes a body holds.
@@ -180,7 +183,8 @@ void erodeSoil(const Model& m, World& w) {
         const std::int64_t i = key.ti * T + x, j = key.tj * T + y;
         e.netUnits += d;
         if (m.options.soil.trackRuts) w.ruts.added(i, j, d);
-        w.soil.setOffset(i, j, std::int32_t(tiles.height(t, x, y) - source.base(i, j)));
+        // The change added to the stored offset: exact whatever the base's rounding.
+        w.soil.setOffset(i, j, std::int32_t(std::int64_t(w.soil.offset(i, j)) + d));
       }
   }
   e.iterations = rep.iterations;

@@ -3,18 +3,26 @@
 
 namespace scm {
 
-void detectFootprint(const Model& m, World& w, std::size_t b) {
+kernels::Window footprintWindow(const Model& m, const World& w, std::size_t b, std::int32_t offsetBound) {
   const Body& body = w.bodies[b];
-  BodyScratch& s = w.scratch[b];
   // Only nodes where the body reaches below the highest the soil can be under it (the base's
-  // highest sample there plus the largest offset ever stored), plus one ring for the
-  // boundary: a wheel's window is its lower part, not its whole projected box.
-  const Eigen::Vector3d lo = body.worldLower(), hi = body.worldUpper();
-  const double zcut = m.base.maxOver(lo.x(), lo.y(), hi.x(), hi.y()) + HeightField::toMetres(w.soil.maxOffsetBound());
+  // highest under each cluster of its triangles plus offsetBound, at least the largest
+  // offset stored), plus one ring for the boundary: a wheel's window is its lower part.
+  const double offset = HeightField::toMetres(offsetBound);
+  auto zcut = [&](double xlo, double ylo, double xhi, double yhi) { return m.base.maxOver(xlo, ylo, xhi, yhi) + offset + 1e-9; };  // 1 nm: rounding
   Eigen::Vector2d blo, bhi;
   kernels::Window win;
   win.d = m.grid.spacing;
   if (body.boundsBelow(zcut, blo, bhi)) win = windowFor(m.grid, blo.x(), blo.y(), bhi.x(), bhi.y(), 1);
+  return win;
+}
+
+void detectFootprint(const Model& m, World& w, std::size_t b) { detectFootprint(m, w, b, w.soil.maxOffsetBound()); }
+
+void detectFootprint(const Model& m, World& w, std::size_t b, std::int32_t offsetBound) {
+  const Body& body = w.bodies[b];
+  BodyScratch& s = w.scratch[b];
+  const kernels::Window win = footprintWindow(m, w, b, offsetBound);
   s.field.resize(win);
   if (win.size() == 0) return;
   gatherHeights(m.grid, m.base, w.soil, win, s.units, s.field.h, s.field.h0);

@@ -1,19 +1,36 @@
 #pragma once
-// One step (spec §7): for each body, in a fixed order,
-//   detectFootprint -> contactForces -> displaceSoil (with deposition)
+// One step (spec §7): for each body
+//   detectFootprint -> contactForces -> planDisplacement (with deposition) -> commitDisplacement
 // then erodeSoil over the union of the bodies' active regions; each stage takes the
-// immutable Model and the mutable World explicitly.
+// immutable Model and the mutable World explicitly. Bodies whose footprint windows overlap
+// no other body's share no soil: their stages up to the commit run in parallel and they
+// commit in body order. The others
+// run one after another in body order, each seeing what those before it did.
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "engine/model.hpp"
 #include "engine/world.hpp"
 
 namespace scm {
 
-void detectFootprint(const Model& m, World& w, std::size_t body);  // stage_footprint.cpp
-void contactForces(const Model& m, World& w, std::size_t body);    // stage_contact.cpp
-void displaceSoil(const Model& m, World& w, std::size_t body);     // stage_displacement.cpp
-void erodeSoil(const Model& m, World& w);                          // stage_erosion.cpp
+// stage_footprint.cpp. offsetBound [units]: at least the largest offset stored; the window
+// is where the body reaches below the base's highest sample plus it (default: the terrain's).
+kernels::Window footprintWindow(const Model& m, const World& w, std::size_t body, std::int32_t offsetBound);
+void detectFootprint(const Model& m, World& w, std::size_t body);
+void detectFootprint(const Model& m, World& w, std::size_t body, std::int32_t offsetBound);
+void contactForces(const Model& m, World& w, std::size_t body);       // stage_contact.cpp
+void planDisplacement(const Model& m, World& w, std::size_t body);    // stage_displacement.cpp
+void commitDisplacement(const Model& m, World& w, std::size_t body);  // stage_displacement.cpp
+void erodeSoil(const Model& m, World& w);                             // stage_erosion.cpp
+
+// Which bodies share no soil with any other this step: a body reads and writes only its
+// footprint window (the deposit's border is inside its ring), so bodies whose windows
+// (offsetBound as for footprintWindow; into `windows`) are disjoint from every other's are
+// independent: 1 per body in `independent`. From the poses and the bound only, never the thread count.
+void independentBodies(const Model& m, const World& w, std::int32_t offsetBound, std::vector<kernels::Window>& windows,
+                       std::vector<std::uint8_t>& independent);
 
 // Runs the stages for every body and advances w.time by dt [s]. Bodies are posed by the
 // caller (a prescribed motion or a rig) before the call.

@@ -39,12 +39,11 @@ void gatherHeights(const GridSpec& g, const BaseSurface& base, const HeightField
                    std::vector<std::int64_t>& units, std::vector<double>& h, std::vector<double>& h0) {
   units.resize(w.size());
   field.readWindow(w.i0, w.j0, w.nx, w.ny, units.data());
-  for (int lj = 0; lj < w.ny; ++lj)
-    for (int li = 0; li < w.nx; ++li) {
-      const std::size_t n = w.index(li, lj);
-      h0[n] = base.height(w.x(li), w.y(lj));
-      h[n] = h0[n] + HeightField::toMetres(std::int32_t(units[n]));
-    }
+  for (int lj = 0; lj < w.ny; ++lj) {
+    const std::size_t row = w.index(0, lj);
+    base.heightRow(w.x0, w.d, 0, w.nx, w.y(lj), h0.data() + row);
+    for (int li = 0; li < w.nx; ++li) h[row + li] = h0[row + li] + HeightField::toMetres(std::int32_t(units[row + li]));
+  }
 }
 
 }  // namespace scm

@@ -50,6 +50,9 @@ struct BodyScratch {
   kernels::TraceScratch trace;          // the traced sub-cell footprint's buffers
   std::uint64_t footprintSteps = 0;     // sub-cell footprints computed
   std::uint64_t footprintFallbacks = 0; // of those, the ones the trace left to the sampled lattice
+  std::int64_t removedTotal = 0;        // units planned to be lowered this step (0: nothing to commit)
+  bool depositGiven = false;            // the planned deposit holds all of it
+  StageTimes timing;                    // this body's stages this step [s]
 };
 
 // The erosion pass's buffers (reused from step to step) and what its last step did.
@@ -63,6 +66,7 @@ struct ErosionState {
   std::vector<kernels::Window> reach;                // per body: its last non-empty window grown by erosion_margin
   std::vector<std::int64_t> block;                   // one tile's offsets as read [units]
   std::vector<std::uint8_t> rowScratch;              // one row of a window
+  std::vector<double> baseRow;                       // one row of a tile's base heights [m]
   int iterations = 0;          // passes this step
   bool converged = true;       // nothing over the tolerance left this step
   double maxExcess = 0.0;      // largest remaining excess [m]
@@ -105,6 +109,9 @@ struct World {
   std::int64_t erodedNetUnits = 0;    // net change of soil by erosion over all steps (exactly 0)
   std::uint64_t steps = 0;            // steps run
   StageTimes timing;                  // wall time per stage, summed over the steps [s]
+  std::vector<std::uint8_t> independent;  // per body: shares no soil with another this step
+  std::vector<std::size_t> parallelSet;   // those bodies, in body order
+  std::vector<kernels::Window> bodyWindows;  // per body: its footprint window as the step found it
 
   void addBody(Body b);
 };

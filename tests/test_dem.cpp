@@ -469,3 +469,46 @@ TEST(Dem, RollingBaseIsFixedBySeedWithTheAskedRms) {
   EXPECT_GT(steepest, 0.1 * bound);
   EXPECT_LT(steepest, bound);
 }
+
+TEST(Dem, MaxOverIsTheBilinearSurfacesHighestAndHeightRowIsHeight) {
+  // The footprint window cuts a body where it reaches below the soil's highest over each of
+  // its clusters, so maxOver must never be below the surface inside the rectangle, and it
+  // should be the surface's own highest (not a DEM cell's) to keep the window tight.
+  scm::io::RollingDemOptions o;
+  o.cell = 1.0;
+  o.nx = o.ny = 41;
+  o.amplitude = 0.25;
+  o.wavelength = 8.0;
+  o.components = 4;
+  o.seed = 3;
+  scm::ElevationGrid g = scm::io::makeRollingDem(o);
+  g.x0 = g.y0 = -20.0;
+  const scm::BaseSurface base = scm::BaseSurface::dem(g);
+  std::uint64_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * double(state >> 11) / double(1ull << 53);
+  };
+  double worstGap = 0.0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double x = uniform(-22.0, 21.0), y = uniform(-22.0, 21.0);
+    const double w = uniform(0.0, trial % 2 ? 0.3 : 3.0), h = uniform(0.0, trial % 2 ? 0.3 : 3.0);
+    const double top = base.maxOver(x, y, x + w, y + h);
+    double sampled = -1e300;
+    for (int b = 0; b <= 60; ++b)
+      for (int a = 0; a <= 60; ++a) sampled = std::max(sampled, base.height(x + w * a / 60.0, y + h * b / 60.0));
+    EXPECT_GE(top, sampled - 1e-12) << x << " " << y << " " << w << " " << h;
+    worstGap = std::max(worstGap, top - sampled);
+  }
+  // The highest is at a corner, a grid-line crossing or a sample: a 61 x 61 lattice that
+  // contains all the rectangle's corners finds it to within its spacing times the slope.
+  EXPECT_LT(worstGap, 0.01);
+  std::vector<double> row(257);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double y = uniform(-21.0, 21.0), d = uniform(0.001, 0.2);
+    const std::int64_t i0 = std::int64_t(uniform(-100.0, 100.0));
+    base.heightRow(-20.5, d, i0, int(row.size()), y, row.data());
+    for (std::size_t k = 0; k < row.size(); ++k)
+      EXPECT_NEAR(row[k], base.height(-20.5 + double(i0 + std::int64_t(k)) * d, y), 1e-12);
+  }
+}

@@ -19,6 +19,7 @@
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
 #include "engine/step.hpp"
+#include "engine/terrain.hpp"
 #include "engine/world.hpp"
 #include "io/soil_json.hpp"
 
@@ -232,6 +233,57 @@ TEST(FootprintTraced, IdentificationWithinATenthOfAPercentForEverySoil) {
   }
   std::printf("identification over %zu soils x 3 probe pairs x 3 spacings: worst relative error %.3g\n",
               files.size(), worst);
+}
+
+}  // namespace
+}  // namespace scm
+
+namespace scm {
+namespace {
+
+TEST(FootprintWindow, HoldsEveryNodeTheBodyPressesAtAnyTurnOnARollingBase) {
+  // The window is cut from 64 turned cluster boxes at the soil's highest under each: it must
+  // still hold every node whose ray finds the body below the soil (checked against every
+  // grid node under the body's whole box), and be smaller than that box.
+  Model m = flatGrid(0.01, 1.0);
+  ElevationGrid g;
+  g.nx = g.ny = 5;
+  g.x0 = g.y0 = -1.0;
+  g.cell = 0.5;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) g.z.push_back(0.03 * std::sin(1.3 * i + 0.7 * j));
+  m.base = BaseSurface::dem(g);
+  World w;
+  w.addBody(Body("wheel", makeWheel(0.15, 0.1, 360, 1), 0.5, 0.005));
+  std::size_t smaller = 0;
+  for (int k = 0; k < 24; ++k) {
+    Pose p;
+    p.position = {-0.3 + 0.025 * k, 0.01 * k - 0.1, 0.15 + m.base.height(-0.3 + 0.025 * k, 0.0) - 0.02};
+    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.37 * k, Eigen::Vector3d::UnitY())) *
+                    Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * (k % 5), Eigen::Vector3d::UnitZ()));
+    w.bodies[0].setPose(p);
+    detectFootprint(m, w, 0);
+    const kernels::Window win = w.scratch[0].field.win;
+    std::vector<std::uint8_t> inside(w.scratch[0].field.inside.begin(), w.scratch[0].field.inside.end());
+    // The whole box, every node cast.
+    const Eigen::Vector3d lo = w.bodies[0].worldLower(), hi = w.bodies[0].worldUpper();
+    kernels::FootprintField full;
+    full.resize(windowFor(m.grid, lo.x(), lo.y(), hi.x(), hi.y(), 1));
+    gatherHeights(m.grid, m.base, w.soil, full.win, w.scratch[0].units, full.h, full.h0);
+    kernels::castNodeRays(w.bodies[0].caster(), w.bodies[0].rayFrame(), full);
+    std::size_t pressed = 0;
+    for (int lj = 0; lj < full.win.ny; ++lj)
+      for (int li = 0; li < full.win.nx; ++li) {
+        if (!full.inside[full.win.index(li, lj)]) continue;
+        ++pressed;
+        const std::int64_t a = full.win.i0 + li - win.i0, b = full.win.j0 + lj - win.j0;
+        ASSERT_TRUE(a >= 1 && b >= 1 && a < win.nx - 1 && b < win.ny - 1) << "pose " << k << " node " << li << "," << lj;
+        EXPECT_TRUE(inside[win.index(int(a), int(b))]);
+      }
+    EXPECT_GT(pressed, 0u);
+    if (win.size() < full.win.size()) ++smaller;
+  }
+  EXPECT_EQ(smaller, 24u);
 }
 
 }  // namespace
