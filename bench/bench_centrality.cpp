@@ -1,4 +1,4 @@
-// Centrality weights (SCM-MODEL.md §4, eq (3)): the engine's O(m) moment form against the
+// Centrality weights (docs/model.md §4, eq (3)): the engine's O(m) moment form against the
 // O(m^2) pairwise reference, on disc-shaped patches of about m nodes.
 #include <cmath>
 #include <numbers>

@@ -28,7 +28,7 @@ inline tbb::global_control threadLimit(std::int64_t threads) {
   return tbb::global_control(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
 }
 
-// DLR soil simulant A (SCM-MODEL.md §9).
+// DLR soil simulant A (docs/model.md §9).
 inline Soil dlrA() {
   Soil s;
   s.name = "DLR-A";
@@ -41,7 +41,7 @@ inline Soil dlrA() {
   return s;
 }
 
-// Dry sand (SCM-MODEL.md §8), with Janosi-Hanamoto K 0.025 m.
+// Dry sand (docs/model.md §8), with Janosi-Hanamoto K 0.025 m.
 inline Soil drySand() {
   Soil s;
   s.name = "dry sand";
@@ -55,7 +55,7 @@ inline Soil drySand() {
   return s;
 }
 
-// DLR soil simulant D (datasets/soils/dlr-d.json, SCM-MODEL.md §9), K the spec's default 0.01 m.
+// DLR soil simulant D (datasets/soils/dlr-d.json, docs/model.md §9), K the spec's default 0.01 m.
 inline Soil dlrD() {
   Soil s;
   s.name = "DLR-D";

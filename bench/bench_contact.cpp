@@ -1,4 +1,4 @@
-// Pressure and contact forces (SCM-MODEL.md §4-5): kernels::contactForces on the footprint
+// Pressure and contact forces (docs/model.md §4-5): kernels::contactForces on the footprint
 // of a rolling, slipping wheel (r 0.15 m, b 0.1 m) pressed 0.02 m into flat DLR-A soil, at
 // grid spacings giving ~10k and ~100k footprint nodes; and the engine's contact stage
 // (patches + b* + centrality + forces) on the same footprint.

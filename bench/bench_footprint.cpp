@@ -1,4 +1,4 @@
-// Footprint detection (SCM-MODEL.md §3): scm::detectFootprint per method, the node-ray pass
+// Footprint detection (docs/model.md §3): scm::detectFootprint per method, the node-ray pass
 // alone, and raw Embree ray throughput (RayCaster::castUp packets and castUp1 singles).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

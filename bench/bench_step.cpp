@@ -1,4 +1,4 @@
-// One full step (SCM-MODEL.md §7) of the bevameter: the 0.30 m probe (256 rim segments,
+// One full step (docs/model.md §7) of the bevameter: the 0.30 m probe (256 rim segments,
 // bottom meshed every d/2) at 0.05 m sinkage in DLR-A, timing scm::step with the model's
 // default switches (whatever stages step() runs: footprint, contact, displacement and, where
 // the engine has them switched on, deposition and erosion).
@@ -86,7 +86,7 @@ void BM_Step(benchmark::State& state) {
   state.counters["nodes/s"] = rate(state, win);
   state.counters["win_nodes"] = win;
   state.counters["fp_nodes"] = double(nodes);
-  state.counters["Fz_N"] = force;              // ideal 843.7 N at 0.05 m (SCM-MODEL.md §8)
+  state.counters["Fz_N"] = force;              // ideal 843.7 N at 0.05 m (docs/model.md §8)
   state.counters["area_m2"] = area;            // pi 0.15^2 = 0.0707 m^2
   state.counters["dV_cm3"] = displaced * 1e6;  // ~ 0.0707 m^2 x 1 mm = 70.7 cm^3
   state.SetLabel(std::string("probe0.30/") + methodLabel(method));

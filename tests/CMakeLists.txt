@@ -33,6 +33,15 @@ add_test(NAME cli.throughput_contract
 set_tests_properties(cli.bad_inputs cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
   cli.wheel_rig_contract cli.rover_contract cli.throughput_contract PROPERTIES TIMEOUT 600)
 
+# The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with
+# `ctest --test-dir build -L long`). About 2 and 15 minutes on 2 cores.
+foreach(scene rover-traverse-100m rover-traverse-1km)
+  add_test(NAME long.${scene}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/traverse_long.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR} ${scene})
+  set_tests_properties(long.${scene} PROPERTIES LABELS long TIMEOUT 7200)
+endforeach()
+
 # The installed package: find_package(scm) -> scm::scm in a separate project.
 add_test(NAME install.consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

@@ -3,7 +3,8 @@
 # `scm run SCENE --out DIR [--threads N]`; every summary.json has "timing" (steps, wall and
 # simulated seconds, real-time factor, the seconds of every stage) and "memory"; the
 # traverse's has "terrain" (touched nodes, bytes, bytes per touched node). The matched wheel
-# gives byte-identical outputs on 1 and 2 threads; a shortened traverse on its rolling base
+# and a shortened traverse (six wheels stepping in parallel) give byte-identical outputs on
+# 1 and 2 threads; the shortened traverse on its rolling base
 # keeps every wheel on its load share and streams its series every 10th step.
 # Usage: throughput_contract.sh SCM_BINARY SOURCE_DIR WORK_DIR
 set -eu
@@ -28,7 +29,10 @@ s["outputs"]["vdb"] = False
 json.dump(s, open(sys.argv[2], "w"))
 PY
 done
-"$scm" run "$work/rover-traverse-100m.json" --out "$work/t100" --no-plot >/dev/null
+"$scm" run "$work/rover-traverse-100m.json" --out "$work/t100" --no-plot --threads 2 >/dev/null
+# The six wheels step in parallel (their windows are disjoint): the same numbers on 1 thread.
+"$scm" run "$work/rover-traverse-100m.json" --out "$work/t100s" --no-plot --threads 1 >/dev/null
+for f in sweep.csv sweep_wheels.csv rig_series.csv; do cmp "$work/t100/$f" "$work/t100s/$f"; done
 "$scm" run "$work/rover-traverse-1km.json" --out "$work/t1k" --no-plot >/dev/null
 python3 - "$work" <<'PY'
 import csv, json, sys

@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""Throughput of scm on the issue-8 scenes, from the engine's own per-stage timing.
+
+Runs `scm run SCENE --out DIR --threads N --no-plot` for every scene and thread count and
+reads each summary.json: microseconds per step (wall), each stage's share, the real-time
+factor, peak RSS and the terrain's bytes per touched node. Writes
+OUT/throughput.csv (one row per run) and OUT/throughput.json, and prints a Markdown table.
+With --compare BEFORE.json (the throughput.json of another binary, e.g. an older commit
+built in its own folder) it also prints the before/after table.
+
+Time nothing while a build or another job shares the cores: the figures are wall time.
+
+  python3 scripts/throughput.py --scm build/scm --out /tmp/after
+  python3 scripts/throughput.py --scm /tmp/old/build/scm --out /tmp/before --label before
+  python3 scripts/throughput.py --scm build/scm --out /tmp/after --compare /tmp/before/throughput.json
+
+A scene is NAME or NAME:SECONDS (the run shortened to that simulated time, its steady
+window from 60 % of it); names are files in datasets/scenes/.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_SCENES = [
+    "bench-wheel-matched-10mm", "bench-wheel-matched-5mm",
+    "bench-wheel-full-10mm", "bench-wheel-full-5mm",
+    "rover-traverse-100m:10",
+]
+STAGES = ["pose", "footprint", "contact", "displacement", "deposition", "erosion", "output"]
+
+
+def scene_copy(name, seconds, folder):
+    path = os.path.join(ROOT, "datasets", "scenes", name + ".json")
+    s = json.load(open(path))
+    s["soil"] = os.path.normpath(os.path.join(os.path.dirname(path), s["soil"]))
+    for body in s.get("bodies", []):
+        mesh = body.get("mesh", {})
+        if "path" in mesh:
+            mesh["path"] = os.path.normpath(os.path.join(os.path.dirname(path), mesh["path"]))
+    if seconds is not None:
+        s["duration"] = seconds
+        if "rig" in s:
+            s["rig"]["steady_from"] = 0.6 * seconds
+    out = s.setdefault("outputs", {})
+    out["vdb"] = False
+    out["png"] = False
+    dst = os.path.join(folder, f"{name}-{seconds}.json")
+    json.dump(s, open(dst, "w"))
+    return dst
+
+
+def run(scm, scene, threads, folder):
+    out = os.path.join(folder, f"out-{os.path.basename(scene)}-{threads}")
+    cmd = [scm, "run", scene, "--out", out, "--threads", str(threads), "--no-plot"]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    s = json.load(open(os.path.join(out, "summary.json")))
+    t = s["timing"]
+    steps = max(1, t["steps"])
+    row = {
+        "steps": t["steps"],
+        "us_per_step": 1e6 * t["wall_seconds"] / steps,
+        "wall_s": t["wall_seconds"],
+        "real_time_factor": t["real_time_factor"],
+        "peak_rss_bytes": s.get("memory", {}).get("peak_rss_bytes", 0),
+    }
+    for k in STAGES:
+        row[k + "_us"] = 1e6 * t["stages"].get(k, 0.0) / steps
+    terrain = s.get("terrain", {})
+    if isinstance(terrain, dict) and "bytes_per_touched_node" in terrain:
+        row["bytes_per_touched_node"] = terrain["bytes_per_touched_node"]
+        row["touched_nodes"] = terrain.get("touched_nodes", 0)
+    return row
+
+
+def table(rows):
+    lines = ["| scene | threads | µs/step | RTF | " + " | ".join(STAGES) + " |",
+             "|---|---|---|---|" + "---|" * len(STAGES)]
+    for r in rows:
+        lines.append(f"| {r['scene']} | {r['threads']} | {r['us_per_step']:.1f} | {r['real_time_factor']:.3g} | "
+                     + " | ".join(f"{r[k + '_us']:.1f}" for k in STAGES) + " |")
+    return "\n".join(lines)
+
+
+def compare(before, after):
+    key = lambda r: (r["scene"], r["threads"])
+    b = {key(r): r for r in before}
+    lines = ["| scene | threads | stage | before µs/step | after µs/step | speed-up |", "|---|---|---|---|---|---|"]
+    for r in after:
+        o = b.get(key(r))
+        if not o:
+            continue
+        for k in ["us_per_step"] + [s + "_us" for s in STAGES]:
+            name = "step" if k == "us_per_step" else k[:-3]
+            x, y = o[k], r[k]
+            ratio = f"{x / y:.2f}×" if y > 0 else "–"
+            lines.append(f"| {r['scene']} | {r['threads']} | {name} | {x:.1f} | {y:.1f} | {ratio} |")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scm", default=os.path.join(ROOT, "build", "scm"))
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--label", default="after")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--scenes", nargs="*", default=DEFAULT_SCENES)
+    ap.add_argument("--compare")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for spec in a.scenes:
+            name, _, sec = spec.partition(":")
+            scene = scene_copy(name, float(sec) if sec else None, tmp)
+            for n in [int(x) for x in a.threads.split(",")]:
+                r = run(a.scm, scene, n, tmp)
+                r.update({"label": a.label, "scene": spec, "threads": n})
+                rows.append(r)
+                print(f"{spec} threads {n}: {r['us_per_step']:.1f} us/step, RTF {r['real_time_factor']:.3g}",
+                      file=sys.stderr)
+    fields = ["label", "scene", "threads", "steps", "us_per_step", "wall_s", "real_time_factor"] + \
+             [k + "_us" for k in STAGES] + ["peak_rss_bytes", "touched_nodes", "bytes_per_touched_node"]
+    with open(os.path.join(a.out, "throughput.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    json.dump(rows, open(os.path.join(a.out, "throughput.json"), "w"), indent=1)
+    print(table(rows))
+    if a.compare:
+        print()
+        print(compare(json.load(open(a.compare)), rows))
+
+
+if __name__ == "__main__":
+    main()
