@@ -78,6 +78,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   scm::RunTiming timing;
   const auto tRun = std::chrono::steady_clock::now();
   nlohmann::json summary;
+  std::uint64_t runPeak = 0;  // peak RSS before the final terrain export [bytes]
   if (scene.scenario == scm::io::Scenario::Bevameter) {
     scm::app::Progress bar("bevameter");
     const scm::BevameterResult r =
@@ -127,6 +128,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
         subcellSteps += b.footprintSteps;
         subcellFallbacks += b.footprintFallbacks;
       }
+      runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
       t["touched_nodes"] = world.soil.touchedNodes();
       t["bytes"] = world.soil.memoryBytes();
       touchedNodes += world.soil.touchedNodes();
@@ -226,6 +228,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
       }
     });
     bar.finish();
+    runPeak = peakRssBytes();
     snapshot("final", world.time);
     {
       const scm::StageClock clock(world.timing.output);
@@ -254,7 +257,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   timing.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tRun).count();
   summary["timing"] = scm::io::timingSummary(timing);
-  summary["memory"] = {{"peak_rss_bytes", peakRssBytes()}};
+  summary["memory"] = {{"peak_rss_bytes", peakRssBytes()}, {"run_peak_rss_bytes", runPeak ? runPeak : peakRssBytes()}};
   printTiming(timing);
   const std::string path = scm::io::writeSummary(out, summary);
   std::printf("outputs in %s (summary: %s)\n", out.c_str(), path.c_str());

@@ -43,47 +43,37 @@ RayCaster::RayCaster(const std::vector<float>& vertices, const std::vector<std::
     localNormals_[t] = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d(0, 0, -1);
   }
 
-  top_ = rtcNewScene(device_);
-  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_ROBUST);
-  RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(inst, mesh_);
-  rtcSetGeometryTimeStepCount(inst, 1);
-  instance_ = rtcAttachGeometry(top_, inst);
-  rtcReleaseGeometry(inst);
   setRotation(Eigen::Matrix3d::Identity());
 }
 
 RayCaster::~RayCaster() {
-  if (top_) rtcReleaseScene(top_);
   if (mesh_) rtcReleaseScene(mesh_);
   if (device_) rtcReleaseDevice(device_);
 }
 
 void RayCaster::setRotation(const Eigen::Matrix3d& R) {
   R_ = R;
-  float xfm[12];  // column-major 3x4: rotation columns, then zero translation
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) xfm[3 * c + r] = float(R(r, c));
-  xfm[9] = xfm[10] = xfm[11] = 0.f;
-  RTCGeometry inst = rtcGetGeometry(top_, instance_);
-  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-  rtcCommitGeometry(inst);
-  rtcCommitScene(top_);
+  // Rays are turned into the body frame here (what an instance transform would do per ray,
+  // without the top-level BVH or its commit): world +z is the body's R^T e_z.
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) toBody_[3 * r + c] = float(R(c, r));
 }
 
 void RayCaster::castUp(int count, const float* ox, const float* oy, float oz, float tfar,
                        float* t, std::int32_t* prim) const {
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[kPacket];
+  const float* Q = toBody_;
   for (int k = 0; k < kPacket; ++k) {
     const bool on = k < count;
     valid[k] = on ? -1 : 0;
-    rh.ray.org_x[k] = on ? ox[k] : 0.f;
-    rh.ray.org_y[k] = on ? oy[k] : 0.f;
-    rh.ray.org_z[k] = oz;
-    rh.ray.dir_x[k] = 0.f;
-    rh.ray.dir_y[k] = 0.f;
-    rh.ray.dir_z[k] = 1.f;
+    const float x = on ? ox[k] : 0.f, y = on ? oy[k] : 0.f;
+    rh.ray.org_x[k] = Q[0] * x + Q[1] * y + Q[2] * oz;
+    rh.ray.org_y[k] = Q[3] * x + Q[4] * y + Q[5] * oz;
+    rh.ray.org_z[k] = Q[6] * x + Q[7] * y + Q[8] * oz;
+    rh.ray.dir_x[k] = Q[2];
+    rh.ray.dir_y[k] = Q[5];
+    rh.ray.dir_z[k] = Q[8];
     rh.ray.tnear[k] = 0.f;
     rh.ray.tfar[k] = tfar;
     rh.ray.mask[k] = 0xFFFFFFFFu;
@@ -96,7 +86,7 @@ void RayCaster::castUp(int count, const float* ox, const float* oy, float oz, fl
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  rtcIntersect16(valid, top_, &ctx, &rh);
+  rtcIntersect16(valid, mesh_, &ctx, &rh);
   for (int k = 0; k < count; ++k) {
     const bool hit = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
     t[k] = hit ? rh.ray.tfar[k] : kMiss;
@@ -106,12 +96,13 @@ void RayCaster::castUp(int count, const float* ox, const float* oy, float oz, fl
 
 float RayCaster::castUp1(float ox, float oy, float oz, float tfar, std::int32_t* prim) const {
   RTCRayHit rh;
-  rh.ray.org_x = ox;
-  rh.ray.org_y = oy;
-  rh.ray.org_z = oz;
-  rh.ray.dir_x = 0.f;
-  rh.ray.dir_y = 0.f;
-  rh.ray.dir_z = 1.f;
+  const float* Q = toBody_;
+  rh.ray.org_x = Q[0] * ox + Q[1] * oy + Q[2] * oz;
+  rh.ray.org_y = Q[3] * ox + Q[4] * oy + Q[5] * oz;
+  rh.ray.org_z = Q[6] * ox + Q[7] * oy + Q[8] * oz;
+  rh.ray.dir_x = Q[2];
+  rh.ray.dir_y = Q[5];
+  rh.ray.dir_z = Q[8];
   rh.ray.tnear = 0.f;
   rh.ray.tfar = tfar;
   rh.ray.mask = 0xFFFFFFFFu;
@@ -121,7 +112,7 @@ float RayCaster::castUp1(float ox, float oy, float oz, float tfar, std::int32_t*
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  rtcIntersect1(top_, &ctx, &rh);
+  rtcIntersect1(mesh_, &ctx, &rh);
   const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   *prim = hit ? std::int32_t(rh.hit.primID) : -1;
   return hit ? rh.ray.tfar : kMiss;

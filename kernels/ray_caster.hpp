@@ -1,7 +1,8 @@
 #pragma once
-// One Embree BVH per mesh, built once; the body's orientation enters as an instance
-// transform (a ~3 us top-level commit), never as a rebuild. Rays are formed in a frame
-// centred on the body's position so float precision does not depend on where the body is.
+// One Embree BVH per mesh, built once in the body frame; the body's orientation turns the
+// rays into that frame (nothing is rebuilt or committed per pose). Rays are formed in a
+// frame centred on the body's position so float precision does not depend on where the
+// body is.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
@@ -23,7 +24,7 @@ class RayCaster {
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
 
-  // Sets the body-to-world rotation of the instance and commits the top-level scene.
+  // Sets the body-to-world rotation the rays are turned by.
   void setRotation(const Eigen::Matrix3d& R);
   const Eigen::Matrix3d& rotation() const { return R_; }  // body to world
 
@@ -40,8 +41,7 @@ class RayCaster {
  private:
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* mesh_ = nullptr;
-  RTCSceneTy* top_ = nullptr;
-  unsigned instance_ = 0;
+  float toBody_[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // world to body, row-major (R^T)
   std::vector<Eigen::Vector3d> localNormals_;
   Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
 };

@@ -2,7 +2,7 @@
 # The traverse scenes in full (ctest label `long`): the six-wheel DLR-D rover over its
 # rolling base at 1 cm, dt 1 ms, full physics. Checks what the throughput issue asks of a
 # long run that is not a time: the terrain at <= 8 bytes per touched node, memory flat over
-# the run (peak RSS beyond a 2.5 s run of the same scene grows by no more than the
+# the run (peak RSS before the final VDB export, beyond a 2.5 s run of the same scene grows by no more than the
 # terrain's own bytes plus 10 MB), every wheel on its load share, and the summary's
 # timing/terrain/memory fields. Prints the run's figures (the real-time factor is reported,
 # never asserted).
@@ -29,7 +29,7 @@ full = json.load(open(f"{work}/full/summary.json"))
 t = full["timing"]
 terrain = full["terrain"]
 assert terrain["bytes_per_touched_node"] <= 8.0, terrain
-growth = full["memory"]["peak_rss_bytes"] - short["memory"]["peak_rss_bytes"]
+growth = full["memory"]["run_peak_rss_bytes"] - short["memory"]["run_peak_rss_bytes"]
 terrain_growth = terrain["bytes"] - short["terrain"]["bytes"]
 assert growth <= terrain_growth + 10 * 2**20, (growth, terrain_growth)
 p = full["sweep"][0]
@@ -41,8 +41,9 @@ print(f"{full['name']}: {t['steps']} steps, {t['wall_seconds']:.1f} s wall, real
       f"{t['real_time_factor']:.3f}; stages " +
       ", ".join(f"{k} {v / t['wall_seconds'] * 100:.1f}%" for k, v in t["stages"].items()) +
       f"; terrain {terrain['touched_nodes']} touched nodes, {terrain['bytes_per_touched_node']:.2f} B/node; "
-      f"peak RSS {full['memory']['peak_rss_bytes'] / 2**20:.1f} MiB (a 2.5 s run: "
-      f"{short['memory']['peak_rss_bytes'] / 2**20:.1f} MiB; growth {growth / 2**20:.1f} MiB, "
+      f"peak RSS {full['memory']['run_peak_rss_bytes'] / 2**20:.1f} MiB before the VDB export, "
+      f"{full['memory']['peak_rss_bytes'] / 2**20:.1f} MiB with it (a 2.5 s run: "
+      f"{short['memory']['run_peak_rss_bytes'] / 2**20:.1f} MiB; growth {growth / 2**20:.1f} MiB, "
       f"terrain growth {terrain_growth / 2**20:.1f} MiB); drawbar pull {p['drawbar_pull']:.1f} N, "
       f"sinkage {p['sinkage'] * 1e3:.2f} mm")
 PY
