@@ -219,20 +219,30 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
       snapshots.push_back(s);
     };
     std::size_t nextSnapshot = 0;
-    const scm::PressResult r = scm::runPress(scene.model, world, paths, scene.dt, scene.steps, [&](std::size_t k, double t) {
-      bar(k + 1, std::size_t(scene.steps));
-      while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
-        char tag[32];
-        std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
-        snapshot(tag, t);
-      }
-    });
+    std::vector<std::string> names;
+    for (const auto& b : world.bodies) names.push_back(b.name());
+    scm::io::PressSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
+    const scm::PressResult r = scm::runPress(
+        scene.model, world, paths, scene.dt, scene.steps,
+        [&](std::size_t k, double t) {
+          bar(k + 1, std::size_t(scene.steps));
+          while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
+            char tag[32];
+            std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
+            snapshot(tag, t);
+          }
+        },
+        [&](const std::vector<scm::PressSample>& samples, int passes) {
+          const scm::StageClock clock(world.timing.output);
+          series.add(samples, passes);
+        },
+        false);
     bar.finish();
     runPeak = peakRssBytes();
     snapshot("final", world.time);
     {
       const scm::StageClock clock(world.timing.output);
-      summary = scm::io::writePressOutputs(out, scene, r, world);
+      summary = scm::io::writePressOutputs(out, scene, r, series, world);
     }
     timing.steps = world.steps;
     timing.simulatedSeconds = world.time;

@@ -1,5 +1,6 @@
 #include "engine/press.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "engine/step.hpp"
@@ -7,12 +8,16 @@
 namespace scm {
 
 PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
-                     const std::function<void(std::size_t, double)>& onStep) {
+                     const std::function<void(std::size_t, double)>& onStep,
+                     const std::function<void(const std::vector<PressSample>&, int)>& onSamples, bool keepSeries) {
   if (paths.size() != w.bodies.size()) throw std::invalid_argument("runPress: one trajectory per body");
   PressResult r;
-  r.series.resize(w.bodies.size());
-  for (auto& s : r.series) s.reserve(std::size_t(steps));
-  r.erosionPasses.reserve(std::size_t(steps));
+  if (keepSeries) {
+    r.series.resize(w.bodies.size());
+    for (auto& s : r.series) s.reserve(std::size_t(steps));
+    r.erosionPasses.reserve(std::size_t(steps));
+  }
+  std::vector<PressSample> samples(w.bodies.size());
   for (int k = 0; k < steps; ++k) {
     const double t = w.time + dt;
     {
@@ -42,9 +47,12 @@ PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& pa
       s.patches = c.patches;
       s.clamped = c.contact.clampedPatches;
       s.nonFinite = c.nonFinite;
-      r.series[b].push_back(s);
+      samples[b] = s;
+      if (keepSeries) r.series[b].push_back(s);
     }
-    r.erosionPasses.push_back(w.erosion.iterations);
+    if (onSamples) onSamples(samples, w.erosion.iterations);
+    if (keepSeries) r.erosionPasses.push_back(w.erosion.iterations);
+    r.maxErosionPasses = std::max(r.maxErosionPasses, w.erosion.iterations);
     r.erosionUnconvergedSteps += w.erosion.converged ? 0 : 1;
     if (onStep) onStep(std::size_t(k), w.time);
   }

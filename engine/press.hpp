@@ -27,13 +27,19 @@ struct PressSample {
 };
 
 struct PressResult {
-  std::vector<std::vector<PressSample>> series;  // per body, per step
-  std::vector<int> erosionPasses;                // per step
+  std::vector<std::vector<PressSample>> series;  // per body, per step (keepSeries only)
+  std::vector<int> erosionPasses;                // per step (keepSeries only)
   int erosionUnconvergedSteps = 0;
+  int maxErosionPasses = 0;
 };
 
-// onStep(step index, time) runs after each step (snapshots, progress).
+// onStep(step index, time) runs after each step (snapshots, progress). onSamples(samples,
+// erosion passes) gets each step's samples, one per body in body order, as they are made;
+// with keepSeries false nothing is kept per step (memory flat over any run length: the
+// caller streams what it needs).
 PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
-                     const std::function<void(std::size_t, double)>& onStep = {});
+                     const std::function<void(std::size_t, double)>& onStep = {},
+                     const std::function<void(const std::vector<PressSample>&, int)>& onSamples = {},
+                     bool keepSeries = true);
 
 }  // namespace scm

@@ -157,68 +157,40 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
 }
 
 nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
-                                 const World& world) {
-  std::ostringstream csv;
-  csv << "body,time_s,fx_N,fy_N,fz_N,mx_Nm,my_Nm,mz_Nm,sinkage_m,area_m2,bstar_m,displaced_volume_m3,"
-         "deposited_volume_m3,nodes,patches,bmin_clamped,erosion_passes\n";
+                                 PressSeriesWriter& series, const World& world) {
+  series.finish();
   nlohmann::json bodies = nlohmann::json::array();
   std::size_t nonFinite = 0;
-  for (std::size_t b = 0; b < r.series.size(); ++b) {
-    double displaced = 0.0, maxSink = 0.0;
-    for (std::size_t k = 0; k < r.series[b].size(); ++k) {
-      const PressSample& s = r.series[b][k];
-      const auto& F = s.wrench.force;
-      const auto& M = s.wrench.moment;
-      csv << world.bodies[b].name() << ',' << num(s.time) << ',' << num(F.x()) << ',' << num(F.y()) << ','
-          << num(F.z()) << ',' << num(M.x()) << ',' << num(M.y()) << ',' << num(M.z()) << ',' << num(s.sinkage) << ','
-          << num(s.area) << ',' << num(s.bstar) << ',' << num(s.displaced) << ',' << num(s.deposited) << ','
-          << s.nodes << ',' << s.patches << ',' << s.clamped << ',' << r.erosionPasses[k] << '\n';
-      displaced += s.displaced;
-      maxSink = std::max(maxSink, s.sinkage);
-      nonFinite += s.nonFinite;
-    }
-    const PressSample last = r.series[b].empty() ? PressSample{} : r.series[b].back();
+  const auto& stats = series.stats();
+  for (std::size_t b = 0; b < stats.size(); ++b) {
+    const PressSample& last = stats[b].last;
+    nonFinite += stats[b].nonFinite;
     bodies.push_back({{"name", world.bodies[b].name()},
                       {"final_force", {last.wrench.force.x(), last.wrench.force.y(), last.wrench.force.z()}},
                       {"final_moment", {last.wrench.moment.x(), last.wrench.moment.y(), last.wrench.moment.z()}},
-                      {"max_sinkage", maxSink},
-                      {"displaced_volume", displaced}});
+                      {"max_sinkage", stats[b].maxSinkage},
+                      {"displaced_volume", stats[b].displaced}});
   }
-  writeFileAtomic(dir, "series.csv", csv.str());
 
   // Multi-pass: per body in track (scene) order, means over the steady window. The refill
   // ahead of body k is the soil added (deposited or eroded) onto the rut of body k - 1.
   nlohmann::json wheels = nlohmann::json::array();
   if (scene.model.options.soil.trackRuts) {
-    const double t0 = scene.steadyFrom >= 0 ? scene.steadyFrom : 0.5 * scene.dt * scene.steps;
     const double cell = scene.model.grid.spacing * scene.model.grid.spacing * HeightField::kUnit;
-    for (std::size_t b = 0; b < r.series.size(); ++b) {
-      double disp = 0, refill = 0, roll = 0, sink = 0, fromRuts = 0;
-      std::size_t count = 0;
-      for (std::size_t k = 0; k < r.series[b].size(); ++k) {
-        const PressSample& sample = r.series[b][k];
-        const bool steady = scene.steadyX.empty() ? sample.time >= t0
-                                                  : sample.position.x() >= scene.steadyX[0] && sample.position.x() <= scene.steadyX[1];
-        if (!steady) continue;
-        ++count;
-        disp += r.series[b][k].displaced;
-        refill += b > 0 ? r.series[b - 1][k].refillOnto : 0.0;
-        roll += r.series[b][k].rolling;
-        sink += r.series[b][k].sinkage;
-        fromRuts += r.series[b][k].removedFromRuts;
-      }
-      const double c = count > 0 ? double(count) : 1.0;
+    for (std::size_t b = 0; b < stats.size(); ++b) {
+      const auto& st = stats[b];
+      const double c = st.steadySteps > 0 ? double(st.steadySteps) : 1.0;
       wheels.push_back({{"name", world.bodies[b].name()},
-                        {"displaced_volume", disp / c},
-                        {"refill_volume", refill / c},
-                        {"rolling_resistance", roll / c},
-                        {"sinkage", sink / c},
-                        {"displaced_refill", fromRuts / c},
+                        {"displaced_volume", st.steadyDisplaced / c},
+                        {"refill_volume", st.steadyRefill / c},
+                        {"rolling_resistance", st.steadyRolling / c},
+                        {"sinkage", st.steadySinkage / c},
+                        {"displaced_refill", st.steadyFromRuts / c},
                         {"total_displaced_from_ruts", double(world.ruts.removedFromRuts[b]) * cell},
                         {"total_refill_onto_rut", double(world.ruts.refillOnto[b]) * cell},
-                        {"steady_from", t0},
+                        {"steady_from", series.steadyFrom()},
                         {"steady_x", scene.steadyX},
-                        {"steady_steps", count}});
+                        {"steady_steps", st.steadySteps}});
     }
   }
   const double touched = double(world.soil.touchedNodes());
@@ -229,7 +201,7 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
           {"volume", volumeSummary(scene, world)},
           {"erosion",
            {{"enabled", scene.model.options.deformation && scene.model.options.soil.erosion},
-            {"max_passes", r.erosionPasses.empty() ? 0 : *std::max_element(r.erosionPasses.begin(), r.erosionPasses.end())},
+            {"max_passes", r.maxErosionPasses},
             {"unconverged_steps", r.erosionUnconvergedSteps},
             {"moved_volume", world.erodedMovedTotal}}},
           {"terrain",

@@ -10,6 +10,7 @@
 #include "engine/slip_sweep.hpp"
 #include "engine/timing.hpp"
 #include "engine/world.hpp"
+#include "io/press_series_writer.hpp"
 #include "io/scene.hpp"
 
 namespace scm::io {
@@ -24,9 +25,10 @@ nlohmann::json paperTable2();
 // bevameter_curves.csv, identification.csv; returns the summary (not yet written).
 nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& scene, const BevameterResult& r);
 
-// series.csv (one row per body and step); returns the summary (not yet written).
+// Finishes series.csv (streamed by `series` as the run went); returns the summary (not yet
+// written).
 nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
-                                 const World& world);
+                                 PressSeriesWriter& series, const World& world);
 
 // sweep.csv, sweep_wheels.csv (rig_series.csv is streamed: io/rig_series_writer.hpp);
 // returns the summary (not yet written).

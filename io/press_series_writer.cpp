@@ -1,0 +1,71 @@
+#include "io/press_series_writer.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "engine/errors.hpp"
+#include "io/temporary_path.hpp"
+
+namespace scm::io {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr const char* kName = "series.csv";
+
+}  // namespace
+
+PressSeriesWriter::PressSeriesWriter(const std::string& dir, const SceneSpec& scene, std::vector<std::string> bodyNames)
+    : dir_(dir), names_(std::move(bodyNames)), stats_(names_.size()), steadyX_(scene.steadyX) {
+  t0_ = scene.steadyFrom >= 0 ? scene.steadyFrom : 0.5 * scene.dt * scene.steps;
+  part_ = temporarySibling(fs::path(dir) / (std::string(kName) + ".part")).string();
+  file_ = std::fopen(part_.c_str(), "wb");
+  if (!file_) throwInput(part_, "output", kName, "cannot write file");
+  std::fputs("body,time_s,fx_N,fy_N,fz_N,mx_Nm,my_Nm,mz_Nm,sinkage_m,area_m2,bstar_m,displaced_volume_m3,"
+             "deposited_volume_m3,nodes,patches,bmin_clamped,erosion_passes\n",
+             file_);
+}
+
+PressSeriesWriter::~PressSeriesWriter() {
+  if (file_) std::fclose(file_);
+  std::error_code ec;
+  fs::remove(part_, ec);
+}
+
+void PressSeriesWriter::add(const std::vector<PressSample>& samples, int erosionPasses) {
+  maxPasses_ = std::max(maxPasses_, erosionPasses);
+  for (std::size_t b = 0; b < samples.size() && b < stats_.size(); ++b) {
+    const PressSample& s = samples[b];
+    const auto& F = s.wrench.force;
+    const auto& M = s.wrench.moment;
+    // %.10g is what the other CSV writers' setprecision(10) gives.
+    std::fprintf(file_, "%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%zu,%zu,%zu,%d\n",
+                 names_[b].c_str(), s.time, F.x(), F.y(), F.z(), M.x(), M.y(), M.z(), s.sinkage, s.area, s.bstar,
+                 s.displaced, s.deposited, s.nodes, s.patches, s.clamped, erosionPasses);
+    BodyStats& st = stats_[b];
+    st.last = s;
+    st.displaced += s.displaced;
+    st.maxSinkage = std::max(st.maxSinkage, s.sinkage);
+    st.nonFinite += s.nonFinite;
+    const bool steady = steadyX_.empty() ? s.time >= t0_ : s.position.x() >= steadyX_[0] && s.position.x() <= steadyX_[1];
+    if (!steady) continue;
+    ++st.steadySteps;
+    st.steadyDisplaced += s.displaced;
+    st.steadyRefill += b > 0 ? samples[b - 1].refillOnto : 0.0;
+    st.steadyRolling += s.rolling;
+    st.steadySinkage += s.sinkage;
+    st.steadyFromRuts += s.removedFromRuts;
+  }
+}
+
+std::string PressSeriesWriter::finish() {
+  const fs::path final = fs::path(dir_) / kName;
+  const bool ok = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!ok) throwInput(part_, "output", kName, "cannot write file");
+  std::error_code ec;
+  fs::rename(part_, final, ec);
+  if (ec) throwInput(final.string(), "output", kName, "cannot move file into place: " + ec.message());
+  return final.string();
+}
+
+}  // namespace scm::io
