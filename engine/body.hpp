@@ -35,7 +35,7 @@ class Body {
   double mu() const { return mu_; }      // body-soil friction coefficient [-]
   double vEps() const { return vEps_; }  // friction regularisation speed [m/s]
 
-  void setPose(const Pose& p);  // moves the BVH by its instance transform
+  void setPose(const Pose& p);  // turns the cluster boxes and the rays' frame (no BVH work)
   void setTwist(const Twist& t) { twist_ = t; }
 
   // World-space axis-aligned bounds of the posed mesh [m] (the union of its clusters').
