@@ -109,8 +109,10 @@ def main():
             dirty.append(name)
             continue
         key = PRIMARY.get(family, "items_per_second")
+        if key not in clean[0]:  # a benchmark with no rate counter: compare its time alone
+            key = None
         cell = {
-            "rate": statistics.median(r[key] for r in clean),
+            "rate": statistics.median(r[key] for r in clean) if key else None,
             "time": statistics.median(r["real_time"] for r in clean),
             "unit": clean[0]["time_unit"],
             "n": f"{len(clean)}/{len(reps)}",
@@ -124,21 +126,23 @@ def main():
     family_now = None
     for (family, case), cells in sorted(table.items(), key=lambda kv: order[kv[0]]):
         if family != family_now:
-            key = next(iter(cells.values()))["key"]
+            key = next(iter(cells.values()))["key"] or "time per iteration"
             print(f"\n**{family}** ({key}, median of clean repetitions)\n")
             print(f"| case | 1 thread | 2 threads | 2T/1T | time/iter 1T, 2T | clean reps | notes |")
             print("|---|---|---|---|---|---|---|")
             family_now = family
         one, two = cells.get(1), cells.get(2)
-        speed = f"{two['rate'] / one['rate']:.2f}" if one and two else ""
+        if one and two:
+            speed = f"{two['rate'] / one['rate']:.2f}" if one["key"] else f"{one['time'] / two['time']:.2f}"
+        else:
+            speed = ""
+        rate = lambda c: (si(c["rate"]) + "/s" if c["key"] else "–") + c["mark"] if c else ""
         times = ", ".join(duration(c["time"], c["unit"]) for c in (one, two) if c)
         reps = ", ".join(c["n"] for c in (one, two) if c)
         info = (one or two)["info"]
         notes = " ".join(f"{k}={si(v) if isinstance(v, (int, float)) and abs(v) >= 1000 else f'{v:.4g}'}"
                          for k, v in info.items())
-        print(f"| {case} | {si(one['rate']) + '/s' + one['mark'] if one else ''} "
-              f"| {si(two['rate']) + '/s' + two['mark'] if two else ''} "
-              f"| {speed} | {times} | {reps} | {notes} |")
+        print(f"| {case} | {rate(one)} | {rate(two)} | {speed} | {times} | {reps} | {notes} |")
     if dirty:
         print("\nNo clean repetition: rerun these:")
         for name in dirty:
