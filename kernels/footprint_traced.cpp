@@ -246,6 +246,8 @@ class Tracer {
   Fail rasterise();
   bool onContour(std::size_t node) const;
   bool onContour(const V2& x) const;
+  template <class At, class Use>
+  bool castAt(std::size_t n, At&& at, Use&& use);
   Fail verify();
   void centroids();
 };
@@ -614,70 +616,64 @@ Fail Tracer::rasterise() {
   return Fail::None;
 }
 
-Fail Tracer::verify() {
+// Upward rays at n window points, in packets: at(i) the point (window coordinates [m]),
+// use(i, z, prim) each hit height (inf on a miss) [m] and triangle; stops when use is false.
+template <class At, class Use>
+bool Tracer::castAt(std::size_t n, At&& at, Use&& use) {
   const float oz = frame_.originZ(), tfar = frame_.tfar();
   const double zorigin = frame_.position.z() + double(oz);
   alignas(64) float ox[RayCaster::kPacket], oy[RayCaster::kPacket], t[RayCaster::kPacket];
   std::int32_t prim[RayCaster::kPacket];
-  const std::size_t nc = s_.checks.size();
-  const double ztol = 1e-6 + 1e-5 * d_;
-  for (std::size_t c0 = 0; c0 < nc; c0 += RayCaster::kPacket) {
-    const int count = int(std::min<std::size_t>(RayCaster::kPacket, nc - c0));
+  for (std::size_t c0 = 0; c0 < n; c0 += RayCaster::kPacket) {
+    const int count = int(std::min<std::size_t>(RayCaster::kPacket, n - c0));
     for (int k = 0; k < count; ++k) {
-      const V2& x = s_.checks[c0 + std::size_t(k)].x;
+      const V2& x = at(c0 + std::size_t(k));
       ox[k] = float(w_.x0 + x.x() - frame_.position.x());
       oy[k] = float(w_.y0 + x.y() - frame_.position.y());
     }
     rc_.castUp(count, ox, oy, oz, tfar, t, prim);
     report_.rays += count;
-    for (int k = 0; k < count; ++k) {
-      const auto& c = s_.checks[c0 + std::size_t(k)];
-      const double z = zorigin + double(t[k]);
-      if (c.tri >= 0) {  // a chord: its triangle is the lowest surface there
-        // Float rays are good to ~1e-7 m across; on a steep face that is a height error.
-        if (prim[k] < 0 || z < c.z - ztol - 1e-6 * c.slope) return Fail::Verify;
-      } else if (prim[k] >= 0 && z < soilAnywhere(c.x) - ztol) {  // beyond a silhouette: out of the soil
-        return Fail::Verify;
-      }
-    }
+    for (int k = 0; k < count; ++k)
+      if (!use(c0 + std::size_t(k), zorigin + double(t[k]), prim[k])) return false;
   }
-  return Fail::None;
+  return true;
+}
+
+Fail Tracer::verify() {
+  const double ztol = 1e-6 + 1e-5 * d_;
+  const bool ok = castAt(
+      s_.checks.size(), [&](std::size_t i) -> const V2& { return s_.checks[i].x; },
+      [&](std::size_t i, double z, std::int32_t prim) {
+        const auto& c = s_.checks[i];
+        if (c.tri >= 0)  // a chord: its triangle is the lowest surface there
+          // Float rays are good to ~1e-7 m across; on a steep face that is a height error.
+          return !(prim < 0 || z < c.z - ztol - 1e-6 * c.slope);
+        return !(prim >= 0 && z < soilAnywhere(c.x) - ztol);  // beyond a silhouette: out of the soil
+      });
+  return ok ? Fail::None : Fail::Verify;
 }
 
 // The body's height and normal over the covered part of each partly covered cell: one ray
 // at the part's centroid (in packets); where it misses the soil (a part that is not
 // convex), the plane of the triangle the contour passed there.
 void Tracer::centroids() {
-  const float oz = frame_.originZ(), tfar = frame_.tfar();
-  const double zorigin = frame_.position.z() + double(oz);
-  alignas(64) float ox[RayCaster::kPacket], oy[RayCaster::kPacket], t[RayCaster::kPacket];
-  std::int32_t prim[RayCaster::kPacket];
-  const std::size_t nc = s_.partial.size();
-  for (std::size_t c0 = 0; c0 < nc; c0 += RayCaster::kPacket) {
-    const int count = int(std::min<std::size_t>(RayCaster::kPacket, nc - c0));
-    for (int k = 0; k < count; ++k) {
-      const V2& x = s_.centroid[c0 + std::size_t(k)];
-      ox[k] = float(w_.x0 + x.x() - frame_.position.x());
-      oy[k] = float(w_.y0 + x.y() - frame_.position.y());
-    }
-    rc_.castUp(count, ox, oy, oz, tfar, t, prim);
-    report_.rays += count;
-    for (int k = 0; k < count; ++k) {
-      const std::size_t n = s_.partial[c0 + std::size_t(k)];
-      const V2& x = s_.centroid[c0 + std::size_t(k)];
-      const double z = zorigin + double(t[k]);
-      if (prim[k] >= 0 && z < soilAnywhere(x)) {
-        f_.zcell[n] = z;
-        f_.ncell[n] = rc_.soilNormal(prim[k]);
-      } else if (!f_.inside[n] && s_.cellTri[n] >= 0) {
-        const Posed T = pose(s_.cellTri[n]);
-        f_.zcell[n] = T.flat ? T.z[0] : T.zAt(x);
-        f_.ncell[n] = rc_.soilNormal(s_.cellTri[n]);
-      }
-      // Nothing found over the part (the node's own ray missed too): no height to press with.
-      if (!std::isfinite(f_.zcell[n])) f_.area[n] = 0.0;
-    }
-  }
+  castAt(
+      s_.partial.size(), [&](std::size_t i) -> const V2& { return s_.centroid[i]; },
+      [&](std::size_t i, double z, std::int32_t prim) {
+        const std::size_t n = s_.partial[i];
+        const V2& x = s_.centroid[i];
+        if (prim >= 0 && z < soilAnywhere(x)) {
+          f_.zcell[n] = z;
+          f_.ncell[n] = rc_.soilNormal(prim);
+        } else if (!f_.inside[n] && s_.cellTri[n] >= 0) {
+          const Posed T = pose(s_.cellTri[n]);
+          f_.zcell[n] = T.flat ? T.z[0] : T.zAt(x);
+          f_.ncell[n] = rc_.soilNormal(s_.cellTri[n]);
+        }
+        // Nothing found over the part (the node's own ray missed too): no height to press with.
+        if (!std::isfinite(f_.zcell[n])) f_.area[n] = 0.0;
+        return true;
+      });
 }
 
 TraceReport Tracer::run() {

@@ -10,9 +10,9 @@ built in its own folder) it also prints the before/after table.
 
 Time nothing while a build or another job shares the cores: the figures are wall time.
 
-  python3 scripts/throughput.py --scm build/scm --out /tmp/after
-  python3 scripts/throughput.py --scm /tmp/old/build/scm --out /tmp/before --label before
-  python3 scripts/throughput.py --scm build/scm --out /tmp/after --compare /tmp/before/throughput.json
+  python3 scripts/throughput.py --scm build/scm --out out/after
+  python3 scripts/throughput.py --scm ../scm-before/build/scm --out out/before --label before
+  python3 scripts/throughput.py --scm build/scm --out out/after --compare out/before/throughput.json
 
 A scene is NAME or NAME:SECONDS (the run shortened to that simulated time, its steady
 window from 60 % of it); names are files in datasets/scenes/.

@@ -13,6 +13,7 @@
 #include "engine/mesh_generators.hpp"
 #include "engine/press.hpp"
 #include "kernels/erosion.hpp"
+#include "test_models.hpp"
 
 using scm::kernels::ErosionOptions;
 using scm::kernels::Window;
@@ -261,20 +262,7 @@ TEST(Erosion, WhatTheCapLeavesCarriesOverToTheNextCall) {
 
 namespace {
 
-scm::Model wheelModel(double d) {
-  scm::Model m;
-  m.soil.n = 0.63;
-  m.soil.kc = 2370;
-  m.soil.kphi = 63000;
-  m.soil.c = 880;
-  m.soil.phi = m.soil.repose = 24.8 * std::numbers::pi / 180;
-  m.grid.spacing = d;
-  m.grid.nx = std::int64_t(1.2 / d) + 1;
-  m.grid.ny = std::int64_t(0.5 / d) + 1;
-  m.grid.x0 = -0.6;
-  m.grid.y0 = -0.25;
-  return m;
-}
+scm::Model wheelModel(double d) { return scm::testing::dlrATerrain(d, 1.2, 0.5); }
 
 // A wheel (r 0.15 m, b 0.1 m) at slip 0.2, lowered 20 mm below touching, rolling along +x.
 scm::World rollWheel(const scm::Model& m, int steps) {

@@ -33,4 +33,21 @@ inline Model drySandTerrain(double d, std::int64_t nx, std::int64_t ny, double x
   return m;
 }
 
+// DLR soil simulant A's values as the deformation tests use them (n 0.63, kc 2370, kphi
+// 63000, c 880 Pa, phi = repose 24.8 deg) on a flat lx x ly terrain [m] centred on the origin.
+inline Model dlrATerrain(double d, double lx, double ly) {
+  Model m;
+  m.soil.n = 0.63;
+  m.soil.kc = 2370;
+  m.soil.kphi = 63000;
+  m.soil.c = 880;
+  m.soil.phi = m.soil.repose = 24.8 * std::numbers::pi / 180;
+  m.grid.spacing = d;
+  m.grid.nx = std::int64_t(lx / d) + 1;
+  m.grid.ny = std::int64_t(ly / d) + 1;
+  m.grid.x0 = -0.5 * lx;
+  m.grid.y0 = -0.5 * ly;
+  return m;
+}
+
 }  // namespace scm::testing

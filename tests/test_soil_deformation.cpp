@@ -7,23 +7,11 @@
 
 #include "engine/mesh_generators.hpp"
 #include "engine/press.hpp"
+#include "test_models.hpp"
 
 namespace {
 
-scm::Model dlrA(double d, double lx, double ly) {
-  scm::Model m;
-  m.soil.n = 0.63;
-  m.soil.kc = 2370;
-  m.soil.kphi = 63000;
-  m.soil.c = 880;
-  m.soil.phi = m.soil.repose = 24.8 * std::numbers::pi / 180;
-  m.grid.spacing = d;
-  m.grid.nx = std::int64_t(lx / d) + 1;
-  m.grid.ny = std::int64_t(ly / d) + 1;
-  m.grid.x0 = -0.5 * lx;
-  m.grid.y0 = -0.5 * ly;
-  return m;
-}
+scm::Model dlrA(double d, double lx, double ly) { return scm::testing::dlrATerrain(d, lx, ly); }
 
 // A wheel (r 0.15 m, b 0.1 m) driven at slip 0.2, lowered to 20 mm below touching, rolling
 // along +x from x0.
