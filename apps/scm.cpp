@@ -115,7 +115,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     std::mutex written;
     std::vector<nlohmann::json> terrains(scene.slips.size());
     std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
-    std::uint64_t subcellSteps = 0, subcellFallbacks = 0;
+    std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
     auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
       char tag[32];
       std::snprintf(tag, sizeof tag, "slip%.3f", slip);
@@ -127,6 +127,9 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
       for (const auto& b : world.scratch) {
         subcellSteps += b.footprintSteps;
         subcellFallbacks += b.footprintFallbacks;
+        raysWalked += b.nodeRaysWalked;
+        raysCast += b.nodeRaysCast;
+        raysOutside += b.nodeRaysOutside;
       }
       runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
       t["touched_nodes"] = world.soil.touchedNodes();
@@ -170,7 +173,9 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
                           {"bytes", terrainBytes},
                           {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
                           {"cases", scene.slips.size()}};
-    summary["footprint"] = {{"subcell_footprints", subcellSteps}, {"sampled_fallbacks", subcellFallbacks}};
+    summary["footprint"] = {{"subcell_footprints", subcellSteps}, {"sampled_fallbacks", subcellFallbacks},
+                            {"node_rays_walked", raysWalked}, {"node_rays_cast", raysCast},
+                            {"node_rays_outside", raysOutside}};
     const double W = scene.rig.mass * scene.rig.gravity;  // [N]
     const double perWheel = W / double(scene.rig.wheelOffsets.size());
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);

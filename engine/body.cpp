@@ -114,6 +114,8 @@ kernels::RayFrame Body::rayFrame() const {
   f.position = pose_.position;
   f.zlo = lo_.z();
   f.zhi = hi_.z();
+  f.xlo = lo_.x(), f.xhi = hi_.x();
+  f.ylo = lo_.y(), f.yhi = hi_.y();
   return f;
 }
 

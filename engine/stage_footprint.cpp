@@ -23,11 +23,22 @@ void detectFootprint(const Model& m, World& w, std::size_t b, std::int32_t offse
   const Body& body = w.bodies[b];
   BodyScratch& s = w.scratch[b];
   const kernels::Window win = footprintWindow(m, w, b, offsetBound);
+  // Last step's hit triangles become this step's hints (the two buffers alternate).
+  if (s.field.win.size() > 0) {
+    s.rayHints.win = s.field.win;
+    s.rayHints.prim.swap(s.field.prim);
+  }
   s.field.resize(win);
   if (win.size() == 0) return;
   gatherHeights(m.grid, m.base, w.soil, win, s.units, s.field.h, s.field.h0);
 
   const kernels::RayFrame frame = body.rayFrame();
+  auto nodeRays = [&] {
+    const kernels::NodeRayReport r = kernels::castNodeRays(body.caster(), frame, s.field, &body.surface(), &s.rayHints);
+    s.nodeRaysWalked += r.walked;
+    s.nodeRaysCast += r.cast;
+    s.nodeRaysOutside += r.outside;
+  };
   switch (m.options.footprint) {
     case kernels::FootprintMethod::Columns:
       body.worldVertices(s.vertices, s.vertexNormals);
@@ -35,11 +46,11 @@ void detectFootprint(const Model& m, World& w, std::size_t b, std::int32_t offse
       kernels::wholeCellAreas(s.field);
       break;
     case kernels::FootprintMethod::Rays:
-      kernels::castNodeRays(body.caster(), frame, s.field);
+      nodeRays();
       kernels::wholeCellAreas(s.field);
       break;
     case kernels::FootprintMethod::Subcell: {
-      kernels::castNodeRays(body.caster(), frame, s.field);
+      nodeRays();
       // The contour traced through the mesh; the sampled lattice where it cannot be.
       const kernels::TraceReport trace = m.options.subcell.traced
                                              ? kernels::tracedAreas(body.caster(), frame, body.surface(), s.field, s.trace)

@@ -48,8 +48,12 @@ struct BodyScratch {
   std::vector<double> shearBefore, shearAfter, shearLast;
   kernels::Window shearWindow;
   kernels::TraceScratch trace;          // the traced sub-cell footprint's buffers
+  kernels::NodeRayHints rayHints;       // last step's hit triangle per node (node rays' fast path)
   std::uint64_t footprintSteps = 0;     // sub-cell footprints computed
   std::uint64_t footprintFallbacks = 0; // of those, the ones the trace left to the sampled lattice
+  std::uint64_t nodeRaysWalked = 0;     // node rays the convex fast path settled (rays, subcell)
+  std::uint64_t nodeRaysCast = 0;       // node rays cast with Embree
+  std::uint64_t nodeRaysOutside = 0;    // nodes beyond the body's bounds (no ray)
   std::int64_t removedTotal = 0;        // units planned to be lowered this step (0: nothing to commit)
   bool depositGiven = false;            // the planned deposit holds all of it
   StageTimes timing;                    // this body's stages this step [s]

@@ -7,6 +7,7 @@
 //            covered fraction of its dual cell and the contour is located inside cells.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct FootprintField {
 struct RayFrame {
   Eigen::Vector3d position;  // body reference point, world [m]
   double zlo = 0.0, zhi = 0.0;  // world z extent of the body [m]
+  // World x, y bounds of the body [m]: a node outside them misses without a ray.
+  double xlo = -std::numeric_limits<double>::infinity(), xhi = std::numeric_limits<double>::infinity();
+  double ylo = -std::numeric_limits<double>::infinity(), yhi = std::numeric_limits<double>::infinity();
   double margin = 0.01;         // [m]
   float originZ() const { return float(zlo - margin - position.z()); }
   float tfar() const { return float(zhi - zlo + 2.0 * margin); }
@@ -53,8 +57,27 @@ struct SubcellOptions {
   int bisections = 10;  // lattice: rays per boundary crossing on a sub-cell edge
 };
 
-// rays: one vertical ray per window node -> zb, normal, inside.
-void castNodeRays(const RayCaster& rc, const RayFrame& frame, FootprintField& f);
+// The triangle each node's ray hit in the last step, by the window it was laid out in (-1:
+// none). Steps move a body by a small part of a cell, so most nodes hit the same triangle
+// again or one next to it.
+struct NodeRayHints {
+  Window win;
+  std::vector<std::int32_t> prim;
+  std::int32_t at(std::int64_t i, std::int64_t j) const;  // -2 outside the window
+};
+
+// rays: one vertical ray per window node -> zb, normal, inside. With `mesh` in convex
+// position and `hints`, a node's ray is first met with last step's triangle (walking across
+// edges towards the node, down-facing triangles only): on a convex body a ray that crosses a
+// down-facing triangle meets the body there first, so only what that cannot settle (a miss,
+// a silhouette, a node near an edge, a new node) goes to Embree.
+struct NodeRayReport {
+  std::size_t outside = 0;  // nodes beyond the body's bounds: a miss without a ray
+  std::size_t walked = 0;   // nodes the fast path settled
+  std::size_t cast = 0;     // rays left to Embree
+};
+NodeRayReport castNodeRays(const RayCaster& rc, const RayFrame& frame, FootprintField& f,
+                           const SurfaceMesh* mesh = nullptr, const NodeRayHints* hints = nullptr);
 
 // columns: lowest world-space mesh vertex per grid column -> zb, normal, inside.
 // vertexNormals are unit outward normals, oriented here into the soil.

@@ -1,6 +1,10 @@
 #include "kernels/surface_mesh.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 namespace scm::kernels {
@@ -52,6 +56,50 @@ SurfaceMesh::SurfaceMesh(std::vector<Eigen::Vector3d> v, std::vector<std::array<
     }
     i = j;
   }
+  checkConvex();
+}
+
+void SurfaceMesh::checkConvex() {
+  convex = false;
+  outward.clear();
+  const std::size_t nv = vertices.size(), nt = triangles.size();
+  if (nt == 0 || double(nv) * double(nt) > kConvexCheckLimit) return;
+  Eigen::Vector3d lo = vertices[0], hi = vertices[0];
+  for (const auto& v : vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const double size = (hi - lo).norm();
+  if (!(size > 0)) return;
+  // A vertex counts as on the plane within 1e-9 of the mesh's size (rounding of generated
+  // meshes); a triangle needs some vertex clearly behind it to have a side.
+  const double eps = 1e-9 * size;
+  std::vector<double> x(nv), y(nv), z(nv);
+  for (std::size_t k = 0; k < nv; ++k) x[k] = vertices[k].x(), y[k] = vertices[k].y(), z[k] = vertices[k].z();
+  std::vector<Eigen::Vector3d> out(nt, Eigen::Vector3d::Zero());
+  const bool ok = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, nt, 64), true,
+      [&](const tbb::blocked_range<std::size_t>& r, bool good) {
+        for (std::size_t t = r.begin(); good && t != r.end(); ++t) {
+          const Eigen::Vector3d& a = vertices[triangles[t][0]];
+          Eigen::Vector3d n = (vertices[triangles[t][1]] - a).cross(vertices[triangles[t][2]] - a);
+          const double len = n.norm();
+          if (!(len > 1e-12 * size * size)) continue;  // degenerate: no plane, never a fast-path hit
+          n /= len;
+          const double c = n.dot(a);
+          double above = -1e300, below = 1e300;
+          for (std::size_t k = 0; k < nv; ++k) {
+            const double s = n.x() * x[k] + n.y() * y[k] + n.z() * z[k] - c;
+            above = std::max(above, s);
+            below = std::min(below, s);
+          }
+          if (above <= eps && below < -eps) out[t] = n;
+          else if (below >= -eps && above > eps) out[t] = -n;
+          else good = false;  // vertices on both sides (or none off the plane)
+        }
+        return good;
+      },
+      [](bool a, bool b) { return a && b; });
+  if (!ok) return;
+  convex = true;
+  outward = std::move(out);
 }
 
 }  // namespace scm::kernels

@@ -19,9 +19,21 @@ struct SurfaceMesh {
   std::vector<std::array<std::int8_t, 3>> neighbourEdge;
   // A vertex id shared by all vertices at one position, per triangle corner.
   std::vector<std::array<std::uint32_t, 3>> corner;
+  // Convex position: every vertex lies on or behind every non-degenerate triangle's plane,
+  // so all triangles lie on the boundary of one convex body. Then an upward ray that crosses
+  // a down-facing triangle meets the body there first (the node rays' fast path,
+  // footprint_rays.cpp). `outward`: per triangle, the unit normal pointing away from the
+  // vertices (zero for a degenerate triangle); both are empty/false for a mesh too large to
+  // check (kConvexCheckLimit vertex-triangle pairs) or not in convex position.
+  bool convex = false;
+  std::vector<Eigen::Vector3d> outward;
+  static constexpr double kConvexCheckLimit = 2e8;
 
   SurfaceMesh() = default;
   SurfaceMesh(std::vector<Eigen::Vector3d> vertices, std::vector<std::array<std::uint32_t, 3>> triangles);
+
+ private:
+  void checkConvex();
 };
 
 }  // namespace scm::kernels
