@@ -94,9 +94,12 @@ NodeRayReport castNodeRays(const RayCaster& rc, const RayFrame& frame, Footprint
   // share a packet depends only on the block, never on how threads split the work.
   constexpr int kBlock = 64;
   constexpr double kSlack = 1e-6;  // [m]
+  // A task of fewer than 512 nodes costs more to hand over than it saves (most nodes take
+  // the walk, ~20 ns): a wheel's window at 1 cm stays on one thread.
+  constexpr int kGrainBlocks = 8;
   const int n = int(w.size()), blocks = (n + kBlock - 1) / kBlock;
   std::atomic<std::size_t> cast{0}, outside{0};  // integer counts: the same whatever the order
-  tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 2), [&](const tbb::blocked_range<int>& range) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, blocks, kGrainBlocks), [&](const tbb::blocked_range<int>& range) {
     alignas(64) float ox[kBlock], oy[kBlock], t[RayCaster::kPacket];
     std::int32_t prim[RayCaster::kPacket];
     int pending[kBlock];

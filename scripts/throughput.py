@@ -14,6 +14,13 @@ Time nothing while a build or another job shares the cores: the figures are wall
   python3 scripts/throughput.py --scm ../scm-before/build/scm --out out/before --label before
   python3 scripts/throughput.py --scm build/scm --out out/after --compare out/before/throughput.json
 
+On a shared machine single runs scatter by 20-30 %: --repeat N runs every case N times
+(round robin, so a slow minute hits every case alike) and keeps the fastest run (noise
+from a shared machine only adds time), with the median and the slowest beside it; --against OLD_SCM runs an older binary's cases interleaved
+with this one's and prints the before/after table from the same minutes.
+
+  python3 scripts/throughput.py --scm build/scm --against ../scm-before/build/scm --repeat 5 --out out/ab
+
 A scene is NAME or NAME:SECONDS (the run shortened to that simulated time, its steady
 window from 60 % of it); names are files in datasets/scenes/.
 """
@@ -81,7 +88,8 @@ def table(rows):
     lines = ["| scene | threads | µs/step | RTF | " + " | ".join(STAGES) + " |",
              "|---|---|---|---|" + "---|" * len(STAGES)]
     for r in rows:
-        lines.append(f"| {r['scene']} | {r['threads']} | {r['us_per_step']:.1f} | {r['real_time_factor']:.3g} | "
+        spread = f" (median {r['us_per_step_median']:.1f}, max {r['us_per_step_max']:.1f})" if r.get("repeats", 1) > 1 else ""
+        lines.append(f"| {r['scene']} | {r['threads']} | {r['us_per_step']:.1f}{spread} | {r['real_time_factor']:.3g} | "
                      + " | ".join(f"{r[k + '_us']:.1f}" for k in STAGES) + " |")
     return "\n".join(lines)
 
@@ -110,30 +118,48 @@ def main():
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--scenes", nargs="*", default=DEFAULT_SCENES)
     ap.add_argument("--compare")
+    ap.add_argument("--against", help="an older scm binary, run interleaved with --scm (label 'before')")
+    ap.add_argument("--repeat", type=int, default=1, help="runs per case; the fastest is kept")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    rows = []
+    binaries = [(a.label, a.scm)] + ([("before", a.against)] if a.against else [])
+    runs = {}  # (label, scene, threads) -> rows
     with tempfile.TemporaryDirectory() as tmp:
+        scenes = []
         for spec in a.scenes:
             name, _, sec = spec.partition(":")
-            scene = scene_copy(name, float(sec) if sec else None, tmp)
-            for n in [int(x) for x in a.threads.split(",")]:
-                r = run(a.scm, scene, n, tmp)
-                r.update({"label": a.label, "scene": spec, "threads": n})
-                rows.append(r)
-                print(f"{spec} threads {n}: {r['us_per_step']:.1f} us/step, RTF {r['real_time_factor']:.3g}",
-                      file=sys.stderr)
-    fields = ["label", "scene", "threads", "steps", "us_per_step", "wall_s", "real_time_factor"] + \
+            scenes.append((spec, scene_copy(name, float(sec) if sec else None, tmp)))
+        for rep in range(max(1, a.repeat)):
+            for spec, scene in scenes:
+                for n in [int(x) for x in a.threads.split(",")]:
+                    for label, scm in binaries:
+                        r = run(scm, scene, n, tmp)
+                        runs.setdefault((label, spec, n), []).append(r)
+                        print(f"[{rep + 1}/{a.repeat}] {label} {spec} threads {n}: {r['us_per_step']:.1f} us/step, "
+                              f"RTF {r['real_time_factor']:.3g}", file=sys.stderr)
+    rows, before = [], []
+    for (label, spec, n), rs in runs.items():
+        rs = sorted(rs, key=lambda r: r["us_per_step"])
+        r = dict(rs[0])  # the fastest run
+        r.update({"label": label, "scene": spec, "threads": n, "repeats": len(rs),
+                  "us_per_step_median": rs[(len(rs) - 1) // 2]["us_per_step"], "us_per_step_max": rs[-1]["us_per_step"]})
+        (before if label == "before" and a.against else rows).append(r)
+    fields = ["label", "scene", "threads", "repeats", "steps", "us_per_step", "us_per_step_median", "us_per_step_max",
+              "wall_s", "real_time_factor"] + \
              [k + "_us" for k in STAGES] + ["peak_rss_bytes", "touched_nodes", "bytes_per_touched_node"]
     with open(os.path.join(a.out, "throughput.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
-        w.writerows(rows)
+        w.writerows(before + rows)
     json.dump(rows, open(os.path.join(a.out, "throughput.json"), "w"), indent=1)
-    print(table(rows))
-    if a.compare:
+    if before:
+        json.dump(before, open(os.path.join(a.out, "throughput-before.json"), "w"), indent=1)
+        print(table(before))
         print()
-        print(compare(json.load(open(a.compare)), rows))
+    print(table(rows))
+    if a.compare or before:
+        print()
+        print(compare(before if before else json.load(open(a.compare)), rows))
 
 
 if __name__ == "__main__":
