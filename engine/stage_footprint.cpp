@@ -20,9 +20,12 @@ kernels::Window footprintWindow(const Model& m, const World& w, std::size_t b, s
 void detectFootprint(const Model& m, World& w, std::size_t b) { detectFootprint(m, w, b, w.soil.maxOffsetBound()); }
 
 void detectFootprint(const Model& m, World& w, std::size_t b, std::int32_t offsetBound) {
+  detectFootprintIn(m, w, b, footprintWindow(m, w, b, offsetBound));
+}
+
+void detectFootprintIn(const Model& m, World& w, std::size_t b, const kernels::Window& win) {
   const Body& body = w.bodies[b];
   BodyScratch& s = w.scratch[b];
-  const kernels::Window win = footprintWindow(m, w, b, offsetBound);
   // Last step's hit triangles become this step's hints (the two buffers alternate).
   if (s.field.win.size() > 0) {
     s.rayHints.win = s.field.win;

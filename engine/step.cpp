@@ -9,12 +9,14 @@
 namespace scm {
 namespace {
 
-// A body's stages up to the commit, timed into its own scratch.
-void bodyStages(const Model& m, World& w, std::size_t b, std::int32_t offsetBound) {
+// A body's stages up to the commit, timed into its own scratch; `window` is the body's
+// footprint window when independentBodies gave it (null: found here).
+void bodyStages(const Model& m, World& w, std::size_t b, std::int32_t offsetBound, const kernels::Window* window) {
   StageTimes& t = w.scratch[b].timing;
   {
     const StageClock clock(t.footprint);
-    detectFootprint(m, w, b, offsetBound);
+    if (window) detectFootprintIn(m, w, b, *window);
+    else detectFootprint(m, w, b, offsetBound);
   }
   {
     const StageClock clock(t.contact);
@@ -74,10 +76,13 @@ void step(const Model& m, World& w, double dt) {
   if (w.parallelSet.size() > 1) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.parallelSet.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t k = r.begin(); k != r.end(); ++k) bodyStages(m, w, w.parallelSet[k], bound);
+                        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                          const std::size_t b = w.parallelSet[k];
+                          bodyStages(m, w, b, bound, &w.bodyWindows[b]);
+                        }
                       });
   } else {
-    for (std::size_t b : w.parallelSet) bodyStages(m, w, b, bound);
+    for (std::size_t b : w.parallelSet) bodyStages(m, w, b, bound, nb > 1 ? &w.bodyWindows[b] : nullptr);
   }
   for (std::size_t b : w.parallelSet) commitTimed(m, w, b);
   const double parallelWall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -85,7 +90,7 @@ void step(const Model& m, World& w, double dt) {
   // The rest, one after another, each seeing what those before it did.
   for (std::size_t b = 0; b < nb; ++b) {
     if (w.independent[b]) continue;
-    bodyStages(m, w, b, w.soil.maxOffsetBound());
+    bodyStages(m, w, b, w.soil.maxOffsetBound(), nullptr);
     commitTimed(m, w, b);
   }
 

@@ -20,6 +20,8 @@ namespace scm {
 kernels::Window footprintWindow(const Model& m, const World& w, std::size_t body, std::int32_t offsetBound);
 void detectFootprint(const Model& m, World& w, std::size_t body);
 void detectFootprint(const Model& m, World& w, std::size_t body, std::int32_t offsetBound);
+// The same over a window footprintWindow gave for this pose and offset bound.
+void detectFootprintIn(const Model& m, World& w, std::size_t body, const kernels::Window& window);
 void contactForces(const Model& m, World& w, std::size_t body);       // stage_contact.cpp
 void planDisplacement(const Model& m, World& w, std::size_t body);    // stage_displacement.cpp
 void commitDisplacement(const Model& m, World& w, std::size_t body);  // stage_displacement.cpp
