@@ -132,9 +132,10 @@ class Tracer {
 
   // The surface folds away across edge k of T (into N across its edge j): N's projection is
   // degenerate or lies on T's side of the edge. An open border counts as a fold.
-  bool fold(const Posed& T, int k, std::int32_t n, int j) const {
+  // N: n posed (left as is when n < 0), for the caller to go on with.
+  bool fold(const Posed& T, int k, std::int32_t n, int j, Posed& N) const {
     if (n < 0) return true;
-    const Posed N = pose(n);
+    N = pose(n);
     if (N.flat) return true;
     const V2 e0 = T.p[k], e = T.p[(k + 1) % 3] - e0;
     const double sT = cross(e, T.p[(k + 2) % 3] - e0), sN = cross(e, N.p[(j + 2) % 3] - e0);
@@ -261,8 +262,8 @@ Fail Tracer::seed(std::size_t a, std::size_t b, State& st) {
   std::int32_t t = f_.prim[a];
   if (t < 0) return Fail::Seed;
   double t0 = 0.0;
+  Posed T = pose(t), N;
   for (int guard = 0; guard < 256; ++guard) {
-    const Posed T = pose(t);
     if (T.flat) return Fail::Seed;
     // Leaving proj(T): the smallest t > t0 at which the segment crosses an edge outwards.
     double tExit = std::numeric_limits<double>::infinity();
@@ -300,8 +301,9 @@ Fail Tracer::seed(std::size_t a, std::size_t b, State& st) {
     if (tExit > 1.0) return Fail::Seed;  // still under the soil at b: b's ray met another part
     const std::int32_t n = mesh_.neighbour[std::size_t(t)][std::size_t(kExit)];
     const int j = mesh_.neighbourEdge[std::size_t(t)][std::size_t(kExit)];
-    if (!fold(T, kExit, n, j)) {
+    if (!fold(T, kExit, n, j, N)) {
       t = n;
+      T = N;
       t0 = tExit;
       continue;
     }
@@ -350,8 +352,9 @@ Fail Tracer::stepZ(State& st, const State& start, bool& closed) {
   } else {
     const std::int32_t n = mesh_.neighbour[std::size_t(st.T.id)][std::size_t(tag)];
     const int j = mesh_.neighbourEdge[std::size_t(st.T.id)][std::size_t(tag)];
-    if (!fold(st.T, tag, n, j)) {
-      st.T = pose(n);
+    Posed N;
+    if (!fold(st.T, tag, n, j, N)) {
+      st.T = N;
       st.arrival = j;
     } else {
       st.silhouette = true;
@@ -466,17 +469,18 @@ Fail Tracer::stepS(State& st, const State& start, bool first, bool& closed) {
   const std::uint32_t vertex = mesh_.corner[std::size_t(T.id)][std::size_t(cb)];
   std::int32_t cur = T.id;
   int e = k == cb ? (cb + 2) % 3 : cb;  // T's other edge at E
+  Posed C = T, N;
   for (int guard = 0;; ++guard) {
     if (guard > 64) return Fail::Fan;
-    const Posed C = cur == T.id ? T : pose(cur);
     const std::int32_t n = mesh_.neighbour[std::size_t(cur)][std::size_t(e)];
     const int j = mesh_.neighbourEdge[std::size_t(cur)][std::size_t(e)];
-    if (fold(C, e, n, j)) {
+    if (fold(C, e, n, j, N)) {
       st.T = C;
       st.edge = e;
       break;
     }
     cur = n;
+    C = N;
     int c = -1;
     for (int q = 0; q < 3; ++q)
       if (mesh_.corner[std::size_t(n)][std::size_t(q)] == vertex) c = q;
