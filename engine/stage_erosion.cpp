@@ -1,6 +1,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "engine/step.hpp"
 
 namespace scm {
@@ -16,10 +19,13 @@ bool contains(const kernels::Window& w, std::int64_t i, std::int64_t j) {
 // loaded and its nodes are held, so the active set (and its memory) stays near the bodies.
 class TerrainSource final : public kernels::ErosionSource {
  public:
-  TerrainSource(const Model& m, const World& w, ErosionState& e, int tile) : m_(m), w_(w), e_(e), tile_(tile) {
+  // block, baseRow: this source's read buffers (one source per thread).
+  TerrainSource(const Model& m, const World& w, const ErosionState& e, int tile, std::vector<std::int64_t>& block,
+                std::vector<double>& baseRow)
+      : m_(m), w_(w), e_(e), tile_(tile), block_(block), baseRow_(baseRow) {
     flat_ = m.base.isFlat();
     if (flat_) flatUnits_ = std::llround(m.base.height(0.0, 0.0) / HeightField::kUnit);
-    e_.block.resize(std::size_t(tile + 2) * std::size_t(tile + 2));
+    block_.resize(std::size_t(tile + 2) * std::size_t(tile + 2));
   }
 
   // Heights [m] to units, rounded half away from zero (as llround, without the call).
@@ -40,20 +46,20 @@ class TerrainSource final : public kernels::ErosionSource {
     if (!inDomain(ti, tj)) return false;
     const int S = tile_ + 2;
     const std::int64_t i0 = ti * tile_ - 1, j0 = tj * tile_ - 1;
-    w_.soil.readWindow(i0, j0, S, S, e_.block.data());
+    w_.soil.readWindow(i0, j0, S, S, block_.data());
     const bool open[4] = {inDomain(ti + 1, tj), inDomain(ti - 1, tj), inDomain(ti, tj + 1), inDomain(ti, tj - 1)};
     // The nodes that take part: on the grid, in this tile or an open neighbour's.
     const GridSpec& g = m_.grid;
     const int xa = std::max<std::int64_t>(open[1] ? 0 : 1, -i0), xb = int(std::min<std::int64_t>(open[0] ? S : S - 1, g.nx - i0));
     const int ya = std::max<std::int64_t>(open[3] ? 0 : 1, -j0), yb = int(std::min<std::int64_t>(open[2] ? S : S - 1, g.ny - j0));
     std::fill(held, held + std::size_t(S) * std::size_t(S), std::uint8_t(1));
-    e_.baseRow.resize(std::size_t(S));
+    baseRow_.resize(std::size_t(S));
     for (int y = ya; y < yb; ++y) {
       const std::size_t r = std::size_t(y) * std::size_t(S);
-      if (!flat_) m_.base.heightRow(g.x0, g.spacing, i0 + xa, xb - xa, g.y(j0 + y), e_.baseRow.data());
+      if (!flat_) m_.base.heightRow(g.x0, g.spacing, i0 + xa, xb - xa, g.y(j0 + y), baseRow_.data());
       for (int x = xa; x < xb; ++x) {
         held[r + std::size_t(x)] = 0;
-        h[r + std::size_t(x)] = (flat_ ? flatUnits_ : toUnits(e_.baseRow[std::size_t(x - xa)])) + e_.block[r + std::size_t(x)];
+        h[r + std::size_t(x)] = (flat_ ? flatUnits_ : toUnits(baseRow_[std::size_t(x - xa)])) + block_[r + std::size_t(x)];
       }
     }
     // Nodes a body holds.
@@ -72,11 +78,73 @@ class TerrainSource final : public kernels::ErosionSource {
  private:
   const Model& m_;
   const World& w_;
-  ErosionState& e_;
+  const ErosionState& e_;
   int tile_;
+  std::vector<std::int64_t>& block_;
+  std::vector<double>& baseRow_;
   bool flat_ = true;
   std::int64_t flatUnits_ = 0;
 };
+
+
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// A reach window's tiles [ti0, ti1] x [tj0, tj1] (side T).
+struct TileRect {
+  std::int64_t ti0, tj0, ti1, tj1;
+};
+TileRect tilesOf(const kernels::Window& r, std::int64_t T) {
+  return {floorDiv(r.i0, T), floorDiv(r.j0, T), floorDiv(r.i0 + r.nx - 1, T), floorDiv(r.j0 + r.ny - 1, T)};
+}
+
+// Groups the bodies with a reach: two share a group when their reach's tiles, one grown by a
+// tile on every side, overlap (so tiles of different groups are never neighbours). Groups
+// are numbered by their lowest body. Returns the number of groups.
+std::size_t erosionGroups(ErosionState& e, std::int64_t T) {
+  const std::size_t nb = e.reach.size();
+  e.groupOf.assign(nb, -1);
+  std::vector<int>& root = e.groupRoot;
+  root.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) root[b] = int(b);
+  auto find = [&](int b) {
+    while (root[std::size_t(b)] != b) b = root[std::size_t(b)] = root[std::size_t(root[std::size_t(b)])];
+    return b;
+  };
+  for (std::size_t a = 0; a < nb; ++a) {
+    if (e.reach[a].size() == 0) continue;
+    const TileRect ra = tilesOf(e.reach[a], T);
+    for (std::size_t b = a + 1; b < nb; ++b) {
+      if (e.reach[b].size() == 0) continue;
+      const TileRect rb = tilesOf(e.reach[b], T);
+      if (ra.ti0 - 1 <= rb.ti1 && rb.ti0 <= ra.ti1 + 1 && ra.tj0 - 1 <= rb.tj1 && rb.tj0 <= ra.tj1 + 1) {
+        const int x = find(int(a)), y = find(int(b));
+        root[std::size_t(std::max(x, y))] = std::min(x, y);
+      }
+    }
+  }
+  std::size_t groups = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (e.reach[b].size() == 0) continue;
+    const int r = find(int(b));
+    e.groupOf[b] = r == int(b) ? int(groups++) : e.groupOf[std::size_t(r)];
+  }
+  return groups;
+}
+
+// The group whose domain holds one of the tiles a seed node loads (its own and its four
+// neighbours'; those in the domain are neighbours or the same, so of one group); -1 if none.
+int groupOfNode(const ErosionState& e, std::int64_t T, const kernels::ErosionNode& n) {
+  static constexpr int di[5] = {0, 1, -1, 0, 0}, dj[5] = {0, 0, 0, 1, -1};
+  for (int q = 0; q < 5; ++q) {
+    const std::int64_t ti = floorDiv(n.i + di[q], T), tj = floorDiv(n.j + dj[q], T);
+    for (std::size_t b = 0; b < e.reach.size(); ++b) {
+      if (e.groupOf[b] < 0) continue;
+      const TileRect r = tilesOf(e.reach[b], T);
+      if (ti >= r.ti0 && ti <= r.ti1 && tj >= r.tj0 && tj <= r.tj1) return e.groupOf[b];
+    }
+  }
+  return -1;
+}
 
 }  // namespace
 
@@ -168,24 +236,58 @@ void erodeSoil(const Model& m, World& w) {
     }
   }
 
-  TerrainSource source(m, w, e, opt.tile);
-  const kernels::ErosionReport rep = kernels::relax(e.scratch.tiles, seeds, source, HeightField::kUnit, opt);
-  const kernels::ErosionTiles& tiles = e.scratch.tiles;
-  e.carry.assign(tiles.unsettled().begin(), tiles.unsettled().end());
+  // Groups of bodies whose domains can meet; each relaxes on its own, the groups in parallel.
+  // Tiles of different groups are never neighbours (a group's tiles are more than one tile
+  // from another's), so no soil and no mark crosses between them: the same numbers as one
+  // relaxation over all of them, on any thread count.
+  const std::size_t ng = erosionGroups(e, T);
+  e.groups.resize(std::max<std::size_t>(ng, 1));
+  auto relaxGroup = [&](std::size_t g, const kernels::ErosionSeeds& sd) {
+    ErosionState::Group& G = e.groups[g];
+    TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow);
+    G.report = kernels::relax(G.scratch.tiles, sd, source, HeightField::kUnit, opt);
+  };
+  if (ng <= 1) {
+    relaxGroup(0, seeds);
+  } else {
+    for (ErosionState::Group& G : e.groups) G.scratch.seeds.clear();
+    for (const kernels::ErosionNode& n : seeds.nodes) {
+      const int g = groupOfNode(e, T, n);
+      if (g >= 0) e.groups[std::size_t(g)].scratch.seeds.nodes.push_back(n);
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ng, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t g = r.begin(); g != r.end(); ++g) relaxGroup(g, e.groups[g].scratch.seeds);
+    }, w.erosionAffinity.p);
+  }
 
-  // Write back the nodes that changed.
-  for (std::size_t t = 0; t < tiles.size(); ++t) {
-    const kernels::ErosionTileKey& key = tiles.key(t);
-    for (int y = 0; y < opt.tile; ++y)
-      for (int x = 0; x < opt.tile; ++x) {
-        const std::int64_t d = tiles.change(t, x, y);
-        if (d == 0) continue;
-        const std::int64_t i = key.ti * T + x, j = key.tj * T + y;
-        e.netUnits += d;
-        if (m.options.soil.trackRuts) w.ruts.added(i, j, d);
-        // The change added to the stored offset: exact whatever the base's rounding.
-        w.soil.setOffset(i, j, std::int32_t(std::int64_t(w.soil.offset(i, j)) + d));
-      }
+  // Write back the nodes that changed, group by group; what each left unsettled carries over.
+  e.carry.clear();
+  kernels::ErosionReport rep;
+  rep.converged = true;
+  for (std::size_t g = 0; g < std::max<std::size_t>(ng, 1); ++g) {
+    const kernels::ErosionTiles& tiles = e.groups[g].scratch.tiles;
+    const kernels::ErosionReport& r = e.groups[g].report;
+    e.carry.insert(e.carry.end(), tiles.unsettled().begin(), tiles.unsettled().end());
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+      const kernels::ErosionTileKey& key = tiles.key(t);
+      for (int y = 0; y < opt.tile; ++y)
+        for (int x = 0; x < opt.tile; ++x) {
+          const std::int64_t d = tiles.change(t, x, y);
+          if (d == 0) continue;
+          const std::int64_t i = key.ti * T + x, j = key.tj * T + y;
+          e.netUnits += d;
+          if (m.options.soil.trackRuts) w.ruts.added(i, j, d);
+          // The change added to the stored offset: exact whatever the base's rounding.
+          w.soil.setOffset(i, j, std::int32_t(std::int64_t(w.soil.offset(i, j)) + d));
+        }
+    }
+    rep.iterations = std::max(rep.iterations, r.iterations);
+    rep.converged = rep.converged && r.converged;
+    rep.maxExcess = std::max(rep.maxExcess, r.maxExcess);
+    rep.movedUnits += r.movedUnits;
+    rep.tiles += r.tiles;
+    rep.tileSweeps += r.tileSweeps;
+    rep.nodeVisits += r.nodeVisits;
   }
   e.iterations = rep.iterations;
   e.converged = rep.converged;

@@ -80,7 +80,8 @@ void step(const Model& m, World& w, double dt) {
                           const std::size_t b = w.parallelSet[k];
                           bodyStages(m, w, b, bound, &w.bodyWindows[b]);
                         }
-                      });
+                      },
+                      w.bodyAffinity.p);
   } else {
     for (std::size_t b : w.parallelSet) bodyStages(m, w, b, bound, nb > 1 ? &w.bodyWindows[b] : nullptr);
   }

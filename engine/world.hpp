@@ -1,6 +1,8 @@
 #pragma once
 // The mutable half of a simulation (MuJoCo's mjData): the touched soil, the bodies' poses
 // and twists, per-body scratch reused every step, and what the last step measured.
+#include <tbb/partitioner.h>
+
 #include <string>
 #include <vector>
 
@@ -61,16 +63,26 @@ struct BodyScratch {
 
 // The erosion pass's buffers (reused from step to step) and what its last step did.
 struct ErosionState {
-  kernels::ErosionScratch scratch;                   // the tiles of a step and its seeds
+  kernels::ErosionScratch scratch;                   // a step's seeds
   std::vector<kernels::ErosionNode> carry;           // nodes the last step left unsettled (seeds of the next)
   // Per body: the nodes it holds (presses, or sits less than dz_limit above) over its window,
   // this step and the last (a node it lets go of is a seed).
   std::vector<std::vector<std::uint8_t>> held, heldLast;
   std::vector<kernels::Window> heldWindow, heldWindowLast;
   std::vector<kernels::Window> reach;                // per body: its last non-empty window grown by erosion_margin
-  std::vector<std::int64_t> block;                   // one tile's offsets as read [units]
   std::vector<std::uint8_t> rowScratch;              // one row of a window
-  std::vector<double> baseRow;                       // one row of a tile's base heights [m]
+  // Bodies whose erosion domains cannot meet (their reach's tiles are more than one tile
+  // apart) relax as separate problems, in parallel: per such group its own tiles, seeds and
+  // read buffers.
+  struct Group {
+    kernels::ErosionScratch scratch;   // its tiles and seeds
+    std::vector<std::int64_t> block;   // one tile's offsets as read [units]
+    std::vector<double> baseRow;       // one row of a tile's base heights [m]
+    kernels::ErosionReport report;     // what its relaxation did this step
+  };
+  std::vector<Group> groups;
+  std::vector<int> groupOf;                           // per body: its group (-1: no reach yet)
+  std::vector<int> groupRoot;                         // union-find scratch for the groups
   int iterations = 0;          // passes this step
   bool converged = true;       // nothing over the tolerance left this step
   double maxExcess = 0.0;      // largest remaining excess [m]
@@ -116,6 +128,15 @@ struct World {
   std::vector<std::uint8_t> independent;  // per body: shares no soil with another this step
   std::vector<std::size_t> parallelSet;   // those bodies, in body order
   std::vector<kernels::Window> bodyWindows;  // per body: its footprint window as the step found it
+  // Which thread ran which body (or erosion group) last step: the next step gives it the same
+  // one, so a body's buffers stay in that core's cache instead of moving between cores.
+  struct Affinity {  // a partitioner that a moved or copied World starts afresh
+    tbb::affinity_partitioner p;
+    Affinity() = default;
+    Affinity(const Affinity&) {}
+    Affinity& operator=(const Affinity&) { return *this; }
+  };
+  Affinity bodyAffinity, erosionAffinity;
 
   void addBody(Body b);
 };

@@ -233,6 +233,51 @@ TEST(Erosion, OnlyTheTilesAroundAChangeAreLoaded) {
   EXPECT_LT(rep.nodeVisits, std::size_t(rep.iterations) * 9 * 256);  // not every node of every tile, every pass
 }
 
+// The engine relaxes groups of bodies whose domains cannot meet as separate problems, in
+// parallel (stage_erosion.cpp). That rests on this: with a domain of two tile blocks more
+// than a tile apart, one relaxation over both and one per block give the same heights,
+// passes and carry-over, also when the pass cap cuts both short.
+TEST(Erosion, DomainsMoreThanATileApartRelaxAsSeparateProblems) {
+  struct Blocks final : scm::kernels::ErosionSource {
+    FieldSource inner;
+    Blocks(const Field& f, int t) : inner(f, t) {}
+    bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) override {
+      const bool left = ti >= 0 && ti <= 3, right = ti >= 5 && ti <= 8;  // tile 4 is no one's
+      return (left || right) && tj >= 0 && tj <= 3 && inner.load(ti, tj, h, held);
+    }
+  };
+  for (int cap : {5, 100000}) {
+    Field f = rut(144, 0.005);  // 9 x 9 tiles of 16
+    ErosionOptions o = options(f.w.d, 30, cap);
+    o.tile = 16;
+    scm::kernels::ErosionSeeds all, left, right;
+    for (int j = 0; j < 64; j += 3)
+      for (int i = 0; i < 144; i += 5) {
+        all.nodes.push_back({i, j});
+        (i < 72 ? left : right).nodes.push_back({i, j});
+      }
+    Field together = f, apart = f;
+    scm::kernels::ErosionTiles one, a, b;
+    Blocks s1(together, 16), s2(apart, 16), s3(apart, 16);
+    const auto r1 = scm::kernels::relax(one, all, s1, kUnit, o);
+    const auto ra = scm::kernels::relax(a, left, s2, kUnit, o);
+    const auto rb = scm::kernels::relax(b, right, s3, kUnit, o);
+    writeBack(one, together);
+    writeBack(a, apart);
+    writeBack(b, apart);
+    EXPECT_EQ(together.units, apart.units) << "cap " << cap;
+    EXPECT_NE(together.units, f.units);  // it did relax something
+    EXPECT_EQ(r1.iterations, std::max(ra.iterations, rb.iterations));
+    EXPECT_EQ(r1.movedUnits, ra.movedUnits + rb.movedUnits);
+    EXPECT_EQ(r1.nodeVisits, ra.nodeVisits + rb.nodeVisits);
+    EXPECT_EQ(r1.converged, ra.converged && rb.converged);
+    EXPECT_EQ(one.unsettled().size(), a.unsettled().size() + b.unsettled().size());
+    if (cap == 5) {
+      EXPECT_FALSE(r1.converged);
+    }
+  }
+}
+
 TEST(Erosion, WhatTheCapLeavesCarriesOverToTheNextCall) {
   Field f = field(128, 0.005);
   for (int j = 60; j < 64; ++j)
