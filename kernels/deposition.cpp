@@ -133,8 +133,11 @@ DepositionFft& DepositionFftHolder::get() {
 
 namespace {
 
-// Work per parallel task, in (donor, border) pairs: below this a task costs more than it saves.
-constexpr std::size_t kPairsPerTask = 16384;
+// Work per parallel task, in (donor, border) pairs (~0.6 ns each): below this a task costs
+// more than it saves. 16384 made the 5 mm wheel's deposition 84 us per step on 2 threads
+// against 58 us serial (scripts/throughput.py --against, bench-wheel-full-5mm, fastest of 4):
+// a task's tables are read on the other core's cold cache. Only the largest direct sums split.
+constexpr std::size_t kPairsPerTask = std::size_t(1) << 17;
 
 // Smallest even n >= m whose prime factors are 2, 3, 5 and 7 (sizes FFTW does fast).
 int fftSize(int m) {
