@@ -94,9 +94,11 @@ NodeRayReport castNodeRays(const RayCaster& rc, const RayFrame& frame, Footprint
   // share a packet depends only on the block, never on how threads split the work.
   constexpr int kBlock = 64;
   constexpr double kSlack = 1e-6;  // [m]
-  // A task of fewer than 512 nodes costs more to hand over than it saves (most nodes take
-  // the walk, ~20 ns): a wheel's window at 1 cm stays on one thread.
-  constexpr int kGrainBlocks = 8;
+  // A task of fewer than 2048 nodes costs more to hand over than it saves (most nodes take
+  // the walk, ~20 ns, and the field is then read on the other core's cold cache): 512 made
+  // the 5 mm wheel's footprint 155 us per step on 2 threads against 129 on one
+  // (scripts/throughput.py --against, fastest of 5). A wheel's window stays on one thread.
+  constexpr int kGrainBlocks = 32;
   const int n = int(w.size()), blocks = (n + kBlock - 1) / kBlock;
   std::atomic<std::size_t> cast{0}, outside{0};  // integer counts: the same whatever the order
   tbb::parallel_for(tbb::blocked_range<int>(0, blocks, kGrainBlocks), [&](const tbb::blocked_range<int>& range) {
