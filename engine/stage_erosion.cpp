@@ -86,7 +86,6 @@ class TerrainSource final : public kernels::ErosionSource {
   std::int64_t flatUnits_ = 0;
 };
 
-
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 // A reach window's tiles [ti0, ti1] x [tj0, tj1] (side T).

@@ -27,7 +27,7 @@ struct SurfaceMesh {
   // check (kConvexCheckLimit vertex-triangle pairs) or not in convex position.
   bool convex = false;
   std::vector<Eigen::Vector3d> outward;
-  static constexpr double kConvexCheckLimit = 2e8;
+  static constexpr double kConvexCheckLimit = 5e7;  // vertex-triangle pairs checked at most
 
   SurfaceMesh() = default;
   SurfaceMesh(std::vector<Eigen::Vector3d> vertices, std::vector<std::array<std::uint32_t, 3>> triangles);

@@ -66,12 +66,18 @@ void expectSameAsEmbree(const World& w, const Model& m, const kernels::NodeRayHi
   }
 }
 
-TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
+// A rigid 1 m x 1 m grid around the origin at spacing d [m].
+Model squareGrid(double d) {
   Model m;
-  m.grid.spacing = 0.005;
+  m.grid.spacing = d;
   m.grid.x0 = m.grid.y0 = -0.5;
-  m.grid.nx = m.grid.ny = 201;
+  m.grid.nx = m.grid.ny = std::int64_t(std::llround(1.0 / d)) + 1;
   m.options.deformation = false;
+  return m;
+}
+
+TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
+  const Model m = squareGrid(0.005);
   World w;
   w.addBody(Body("wheel", makeWheel(0.15, 0.1, 360, 1), 0.5, 0.005));
   ASSERT_TRUE(w.bodies[0].surface().convex);
@@ -114,11 +120,7 @@ TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
 }
 
 TEST(NodeRayWalk, NonConvexMeshesAlwaysUseEmbree) {
-  Model m;
-  m.grid.spacing = 0.01;
-  m.grid.x0 = m.grid.y0 = -0.5;
-  m.grid.nx = m.grid.ny = 101;
-  m.options.deformation = false;
+  const Model m = squareGrid(0.01);
   World w;
   w.addBody(Body("grousers", makeGrouserWheel(0.15, 0.1, 360, 1, 12, 0.01, 0.005), 0.5, 0.005));
   Pose p;
