@@ -50,7 +50,24 @@ struct Piece {
   V2 q[kMaxPoly];
   int tag[kMaxPoly];
   double f[kMaxPoly];
+  double bend = 0.0;  // the soil's twist / d^2 [1/m]: f along a segment e gains bend e_x e_y s (1 - s)
 };
+
+// Where f = zT - h crosses zero on the segment from p to p + e, with f(0) = fa, f(1) = fb of
+// opposite signs: the plane minus the bilinear is fa + (fb - fa) s + bend e_x e_y s (1 - s)
+// along it, exactly linear only along a grid axis or on untwisted soil. The one root in [0, 1].
+double zeroOnSegment(double fa, double fb, const V2& e, double bend) {
+  const double k = bend * e.x() * e.y();
+  const double lin = fa / (fa - fb);
+  if (!(std::abs(k) > 1e-12 * (std::abs(fa) + std::abs(fb)))) return lin;
+  // k s^2 - (fb - fa + k) s - fa = 0, solved without cancellation.
+  const double b = -(fb - fa + k), disc = b * b + 4.0 * k * fa;
+  if (!(disc >= 0)) return lin;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  const double r1 = q / k, r2 = q != 0 ? -fa / q : r1;
+  const bool in1 = r1 >= 0.0 && r1 <= 1.0, in2 = r2 >= 0.0 && r2 <= 1.0;
+  return in1 && (!in2 || std::abs(r1 - lin) <= std::abs(r2 - lin)) ? r1 : in2 ? r2 : lin;
+}
 
 enum class Fail { None, Seed, Match, Window, Fan, Steps, Orientation, Verify, Parity, Coverage };
 
@@ -155,6 +172,11 @@ class Tracer {
     const int cj = std::clamp(int(std::floor(q.y() / d_)), 0, w_.ny - 2);
     return soil(ci, cj, q);
   }
+  // h00 - h10 - h01 + h11 of primal cell (ci, cj) [m]: the bilinear's uv coefficient.
+  double twistAt(int ci, int cj) const {
+    const std::size_t n00 = w_.index(ci, cj);
+    return f_.h[n00] - f_.h[n00 + 1] - f_.h[n00 + std::size_t(w_.nx)] + f_.h[n00 + std::size_t(w_.nx) + 1];
+  }
   bool cellOk(int ci, int cj) const { return ci >= 0 && cj >= 0 && ci <= w_.nx - 2 && cj <= w_.ny - 2; }
 
   // proj(T) clipped to primal cell (ci, cj), counter-clockwise, with f = zT - h at its vertices.
@@ -195,12 +217,13 @@ class Tracer {
     clip(a, b, 1, lo[1], true, kBottom);
     clip(b, a, 1, hi[1], false, kTop);
     for (int k = 0; k < a.n; ++k) a.f[k] = T.zAt(a.q[k]) - soil(ci, cj, a.q[k]);
+    a.bend = twistAt(ci, cj) / (d_ * d_);
     return a;
   }
 
   static V2 transition(const Piece& P, int k, double* t = nullptr) {
     const int k1 = (k + 1) % P.n;
-    const double s = P.f[k] / (P.f[k] - P.f[k1]);
+    const double s = zeroOnSegment(P.f[k], P.f[k1], P.q[k1] - P.q[k], P.bend);
     if (t) *t = s;
     return P.q[k] + s * (P.q[k1] - P.q[k]);
   }
@@ -438,7 +461,7 @@ Fail Tracer::stepS(State& st, const State& start, bool first, bool& closed) {
     const V2 Y = a + sEnd * dir;
     const double f0 = T.zAt(X) - soil(ci, cj, X), f1 = T.zAt(Y) - soil(ci, cj, Y);
     if (f1 >= 0) {  // the body leaves the soil on the edge: the contour turns into T
-      const double sz = f0 >= 0 ? s0 : s0 + (sEnd - s0) * f0 / (f0 - f1);
+      const double sz = f0 >= 0 ? s0 : s0 + (sEnd - s0) * zeroOnSegment(f0, f1, (sEnd - s0) * dir, twistAt(ci, cj) / (d_ * d_));
       const V2 Z = a + sz * dir;
       checkSilhouette(runStart, Z);
       append(Z, T.id);

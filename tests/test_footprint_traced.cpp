@@ -180,6 +180,46 @@ TEST(FootprintTraced, WheelAgreesWithSamplingOnFlatAndRoughSoil) {
   }
 }
 
+// On twisted soil the zero line is a hyperbola and f = zT - h is quadratic along a triangle's
+// edge (linear only along a grid axis). A horizontal plate at height z0 over the saddle
+// h = c x y (bilinear in every cell, so the model's soil is exactly it) covers {x y > z0 / c}
+// within its square, whose area is an integral over x of a closed-form length.
+TEST(FootprintTraced, PlateOverASaddleCoversTheExactHyperbolicArea) {
+  const double d = 0.01, c = 2.0, z0 = 0.002, L = 0.1, k = z0 / c;
+  const Model m = flatGrid(d);
+  World w;
+  w.addBody(Body("plate", makePlate(2 * L, 2 * L, 0.02, 0.0125), 0.5, 0.005));
+  for (std::int64_t j = 0; j < m.grid.ny; ++j)
+    for (std::int64_t i = 0; i < m.grid.nx; ++i)
+      if (std::abs(m.grid.x(i)) < 0.2 && std::abs(m.grid.y(j)) < 0.2)
+        w.soil.setOffset(i, j, HeightField::toUnits(c * m.grid.x(i) * m.grid.y(j)));
+  const double centres[3][2] = {{0.0013, 0.0007}, {-0.0041, 0.0029}, {0.0077, -0.0052}};
+  for (const auto& ctr : centres) {
+    Pose p;
+    p.position = {ctr[0], ctr[1], z0};  // the plate's bottom face at z0
+    w.bodies[0].setPose(p);
+    const Traced t = trace(m, w);
+    ASSERT_TRUE(t.report.ok) << "failure " << t.report.failure;
+    // Exact: for each x the part of [y0, y1] with x y > k (Simpson, kinks resolved finely).
+    const double x0 = ctr[0] - L, x1 = ctr[0] + L, y0 = ctr[1] - L, y1 = ctr[1] + L;
+    auto length = [&](double x) {
+      if (x > 0) return std::max(0.0, y1 - std::max(y0, k / x));
+      if (x < 0) return std::max(0.0, std::min(y1, k / x) - y0);
+      return 0.0;
+    };
+    const int N = 400000;
+    double exact = length(x0) + length(x1);
+    for (int q = 1; q < N; ++q) exact += (q % 2 ? 4.0 : 2.0) * length(x0 + (x1 - x0) * q / N);
+    exact *= (x1 - x0) / (3.0 * N);
+    std::printf("plate over a saddle at (%.4f, %.4f): traced %.9g m^2, exact %.9g m^2 (%+.2g)\n", ctr[0], ctr[1], t.area,
+                exact, t.area / exact - 1);
+    // The bound: chords of the (convex) hyperbola stay within 1e-4 d of it (the refinement's
+    // sagitta), so they miss at most (2/3) 1e-4 d over its ~0.4 m: 2.7e-7 m^2, 2e-5 of the area.
+    // Interpolating f linearly along triangle edges instead gave +6e-5 to +1.6e-4.
+    EXPECT_NEAR(t.area / exact, 1.0, 2e-5);
+  }
+}
+
 // Grousers deep in the soil: beyond a grouser's flank the rim between grousers is under the
 // soil too, hidden from the grouser's surface. The trace says so, and the engine falls back to
 // the sampled lattice, giving exactly what the lattice gives.
