@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -89,19 +90,19 @@ class TerrainSource final : public kernels::ErosionSource {
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 // A reach window's tiles [ti0, ti1] x [tj0, tj1] (side T).
-struct TileRect {
-  std::int64_t ti0, tj0, ti1, tj1;
-};
-TileRect tilesOf(const kernels::Window& r, std::int64_t T) {
+ErosionState::TileRect tilesOf(const kernels::Window& r, std::int64_t T) {
   return {floorDiv(r.i0, T), floorDiv(r.j0, T), floorDiv(r.i0 + r.nx - 1, T), floorDiv(r.j0 + r.ny - 1, T)};
 }
 
 // Groups the bodies with a reach: two share a group when their reach's tiles, one grown by a
 // tile on every side, overlap (so tiles of different groups are never neighbours). Groups
-// are numbered by their lowest body. Returns the number of groups.
+// are numbered by their lowest body. Fills e.reachTiles and e.groupOf; returns the number
+// of groups.
 std::size_t erosionGroups(ErosionState& e, std::int64_t T) {
   const std::size_t nb = e.reach.size();
   e.groupOf.assign(nb, -1);
+  e.reachTiles.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) e.reachTiles[b] = tilesOf(e.reach[b], T);
   std::vector<int>& root = e.groupRoot;
   root.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) root[b] = int(b);
@@ -111,10 +112,10 @@ std::size_t erosionGroups(ErosionState& e, std::int64_t T) {
   };
   for (std::size_t a = 0; a < nb; ++a) {
     if (e.reach[a].size() == 0) continue;
-    const TileRect ra = tilesOf(e.reach[a], T);
+    const ErosionState::TileRect& ra = e.reachTiles[a];
     for (std::size_t b = a + 1; b < nb; ++b) {
       if (e.reach[b].size() == 0) continue;
-      const TileRect rb = tilesOf(e.reach[b], T);
+      const ErosionState::TileRect& rb = e.reachTiles[b];
       if (ra.ti0 - 1 <= rb.ti1 && rb.ti0 <= ra.ti1 + 1 && ra.tj0 - 1 <= rb.tj1 && rb.tj0 <= ra.tj1 + 1) {
         const int x = find(int(a)), y = find(int(b));
         root[std::size_t(std::max(x, y))] = std::min(x, y);
@@ -130,19 +131,22 @@ std::size_t erosionGroups(ErosionState& e, std::int64_t T) {
   return groups;
 }
 
+// The group whose domain holds tile (ti, tj); -1 if none.
+int groupOfTile(const ErosionState& e, std::int64_t ti, std::int64_t tj) {
+  for (std::size_t b = 0; b < e.reachTiles.size(); ++b) {
+    const ErosionState::TileRect& r = e.reachTiles[b];
+    if (e.groupOf[b] >= 0 && ti >= r.ti0 && ti <= r.ti1 && tj >= r.tj0 && tj <= r.tj1) return e.groupOf[b];
+  }
+  return -1;
+}
+
 // The group whose domain holds one of the tiles a seed node loads (its own and its four
 // neighbours'; those in the domain are neighbours or the same, so of one group); -1 if none.
 int groupOfNode(const ErosionState& e, std::int64_t T, const kernels::ErosionNode& n) {
-  static constexpr int di[5] = {0, 1, -1, 0, 0}, dj[5] = {0, 0, 0, 1, -1};
-  for (int q = 0; q < 5; ++q) {
-    const std::int64_t ti = floorDiv(n.i + di[q], T), tj = floorDiv(n.j + dj[q], T);
-    for (std::size_t b = 0; b < e.reach.size(); ++b) {
-      if (e.groupOf[b] < 0) continue;
-      const TileRect r = tilesOf(e.reach[b], T);
-      if (ti >= r.ti0 && ti <= r.ti1 && tj >= r.tj0 && tj <= r.tj1) return e.groupOf[b];
-    }
-  }
-  return -1;
+  static constexpr int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+  int g = groupOfTile(e, floorDiv(n.i, T), floorDiv(n.j, T));
+  for (int q = 0; q < 4 && g < 0; ++q) g = groupOfTile(e, floorDiv(n.i + di[q], T), floorDiv(n.j + dj[q], T));
+  return g;
 }
 
 }  // namespace
@@ -198,7 +202,7 @@ void erodeSoil(const Model& m, World& w) {
 
   // Seeds: what the last step left unsettled, the nodes the bodies deposited on (the free
   // 8-neighbours of lowered nodes), the nodes a body let go of.
-  kernels::ErosionSeeds& seeds = e.scratch.seeds;
+  kernels::ErosionSeeds& seeds = e.seeds;
   seeds.clear();
   seeds.nodes.assign(e.carry.begin(), e.carry.end());
   for (std::size_t b = 0; b < nb; ++b) {
@@ -250,8 +254,15 @@ void erodeSoil(const Model& m, World& w) {
     relaxGroup(0, seeds);
   } else {
     for (ErosionState::Group& G : e.groups) G.scratch.seeds.clear();
+    // Seeds come in runs within a tile: its group is looked up once per run (a node in a
+    // group's tile belongs to that group; one in a tile outside every domain is looked up
+    // with its neighbours').
+    std::int64_t lastTi = std::numeric_limits<std::int64_t>::min(), lastTj = 0;
+    int own = -1;
     for (const kernels::ErosionNode& n : seeds.nodes) {
-      const int g = groupOfNode(e, T, n);
+      const std::int64_t ti = floorDiv(n.i, T), tj = floorDiv(n.j, T);
+      if (ti != lastTi || tj != lastTj) own = groupOfTile(e, ti, tj), lastTi = ti, lastTj = tj;
+      const int g = own >= 0 ? own : groupOfNode(e, T, n);
       if (g >= 0) e.groups[std::size_t(g)].scratch.seeds.nodes.push_back(n);
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ng, 1), [&](const tbb::blocked_range<std::size_t>& r) {

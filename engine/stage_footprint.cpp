@@ -17,10 +17,8 @@ kernels::Window footprintWindow(const Model& m, const World& w, std::size_t b, s
   return win;
 }
 
-void detectFootprint(const Model& m, World& w, std::size_t b) { detectFootprint(m, w, b, w.soil.maxOffsetBound()); }
-
-void detectFootprint(const Model& m, World& w, std::size_t b, std::int32_t offsetBound) {
-  detectFootprintIn(m, w, b, footprintWindow(m, w, b, offsetBound));
+void detectFootprint(const Model& m, World& w, std::size_t b) {
+  detectFootprintIn(m, w, b, footprintWindow(m, w, b, w.soil.maxOffsetBound()));
 }
 
 void detectFootprintIn(const Model& m, World& w, std::size_t b, const kernels::Window& win) {

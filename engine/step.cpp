@@ -9,14 +9,12 @@
 namespace scm {
 namespace {
 
-// A body's stages up to the commit, timed into its own scratch; `window` is the body's
-// footprint window when independentBodies gave it (null: found here).
-void bodyStages(const Model& m, World& w, std::size_t b, std::int32_t offsetBound, const kernels::Window* window) {
+// A body's stages up to the commit over its footprint window, timed into its own scratch.
+void bodyStages(const Model& m, World& w, std::size_t b, const kernels::Window& window) {
   StageTimes& t = w.scratch[b].timing;
   {
     const StageClock clock(t.footprint);
-    if (window) detectFootprintIn(m, w, b, *window);
-    else detectFootprint(m, w, b, offsetBound);
+    detectFootprintIn(m, w, b, window);
   }
   {
     const StageClock clock(t.contact);
@@ -41,7 +39,6 @@ void independentBodies(const Model& m, const World& w, std::int32_t offsetBound,
                        std::vector<std::uint8_t>& independent) {
   const std::size_t nb = w.bodies.size();
   independent.assign(nb, 1);
-  if (nb < 2) return;
   win.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) win[b] = footprintWindow(m, w, b, offsetBound);
   for (std::size_t a = 0; a < nb; ++a) {
@@ -78,12 +75,12 @@ void step(const Model& m, World& w, double dt) {
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t k = r.begin(); k != r.end(); ++k) {
                           const std::size_t b = w.parallelSet[k];
-                          bodyStages(m, w, b, bound, &w.bodyWindows[b]);
+                          bodyStages(m, w, b, w.bodyWindows[b]);
                         }
                       },
                       w.bodyAffinity.p);
   } else {
-    for (std::size_t b : w.parallelSet) bodyStages(m, w, b, bound, nb > 1 ? &w.bodyWindows[b] : nullptr);
+    for (std::size_t b : w.parallelSet) bodyStages(m, w, b, w.bodyWindows[b]);
   }
   for (std::size_t b : w.parallelSet) commitTimed(m, w, b);
   const double parallelWall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -91,7 +88,7 @@ void step(const Model& m, World& w, double dt) {
   // The rest, one after another, each seeing what those before it did.
   for (std::size_t b = 0; b < nb; ++b) {
     if (w.independent[b]) continue;
-    bodyStages(m, w, b, w.soil.maxOffsetBound(), nullptr);
+    bodyStages(m, w, b, footprintWindow(m, w, b, w.soil.maxOffsetBound()));
     commitTimed(m, w, b);
   }
 

@@ -19,8 +19,7 @@ namespace scm {
 // is where the body reaches below the base's highest sample plus it (default: the terrain's).
 kernels::Window footprintWindow(const Model& m, const World& w, std::size_t body, std::int32_t offsetBound);
 void detectFootprint(const Model& m, World& w, std::size_t body);
-void detectFootprint(const Model& m, World& w, std::size_t body, std::int32_t offsetBound);
-// The same over a window footprintWindow gave for this pose and offset bound.
+// The same over a window footprintWindow gave for this pose and an offset bound.
 void detectFootprintIn(const Model& m, World& w, std::size_t body, const kernels::Window& window);
 void contactForces(const Model& m, World& w, std::size_t body);       // stage_contact.cpp
 void planDisplacement(const Model& m, World& w, std::size_t body);    // stage_displacement.cpp

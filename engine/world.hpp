@@ -63,7 +63,7 @@ struct BodyScratch {
 
 // The erosion pass's buffers (reused from step to step) and what its last step did.
 struct ErosionState {
-  kernels::ErosionScratch scratch;                   // a step's seeds
+  kernels::ErosionSeeds seeds;                       // a step's seeds (all groups)
   std::vector<kernels::ErosionNode> carry;           // nodes the last step left unsettled (seeds of the next)
   // Per body: the nodes it holds (presses, or sits less than dz_limit above) over its window,
   // this step and the last (a node it lets go of is a seed).
@@ -81,6 +81,10 @@ struct ErosionState {
     kernels::ErosionReport report;     // what its relaxation did this step
   };
   std::vector<Group> groups;
+  struct TileRect {
+    std::int64_t ti0, tj0, ti1, tj1;  // tiles [ti0, ti1] x [tj0, tj1]
+  };
+  std::vector<TileRect> reachTiles;                   // per body: the tiles its reach covers
   std::vector<int> groupOf;                           // per body: its group (-1: no reach yet)
   std::vector<int> groupRoot;                         // union-find scratch for the groups
   int iterations = 0;          // passes this step
