@@ -5,7 +5,7 @@
 
 namespace scm::app {
 
-double bekkerExactSinkage(const Soil& s, double W, double r, double b) {
+double bekkerExactSinkage(const Soil& s, double W, double r, double b, double plate) {
   auto load = [&](double z0) {
     const double xf = std::sqrt(std::max(0.0, r * r - (r - z0) * (r - z0)));
     const int n = 4000;  // midpoint rule
@@ -14,7 +14,7 @@ double bekkerExactSinkage(const Soil& s, double W, double r, double b) {
       const double x = (k + 0.5) * xf / n;
       sum += std::pow(std::max(0.0, z0 - (r - std::sqrt(r * r - x * x))), s.n);
     }
-    return b * (s.kc / b + s.kphi) * sum * xf / n;
+    return b * (s.kc / plate + s.kphi) * sum * xf / n;
   };
   double lo = 0.0, hi = r;
   for (int it = 0; it < 100; ++it) {

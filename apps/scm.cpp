@@ -17,6 +17,7 @@
 
 #include "apps/progress.hpp"
 #include "apps/references.hpp"
+#include "apps/trust.hpp"
 #include "engine/slip_sweep.hpp"
 #include "engine/bevameter.hpp"
 #include "engine/errors.hpp"
@@ -163,9 +164,16 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
                                          scene.rigSteadyFrom, std::ref(bar), terrain, sample);
     for (const auto& t : seriesTime) timing.stages += t;
     bar.finish();
+    const double W = scene.rig.mass * scene.rig.gravity;  // [N]
+    const double perWheel = W / double(scene.rig.wheelOffsets.size());
     {
       const scm::StageClock clock(timing.stages.output);
-      summary = scm::io::writeRigOutputs(out, scene, sweep);
+      std::vector<double> bekkerBstar;
+      for (const auto& p : sweep)
+        bekkerBstar.push_back(p.bstar() > 0.0 ? scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius,
+                                                                             scene.wheelWidth, p.bstar())
+                                              : 0.0);
+      summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerBstar);
       series.finish();
     }
     summary["terrains"] = terrains;
@@ -176,23 +184,23 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     summary["footprint"] = {{"subcell_footprints", subcellSteps}, {"sampled_fallbacks", subcellFallbacks},
                             {"node_rays_walked", raysWalked}, {"node_rays_cast", raysCast},
                             {"node_rays_outside", raysOutside}};
-    const double W = scene.rig.mass * scene.rig.gravity;  // [N]
-    const double perWheel = W / double(scene.rig.wheelOffsets.size());
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
+    // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
+    double bstar = 0.0;
+    for (const auto& p : sweep) bstar += p.bstar() / double(sweep.size());
+    summary["bstar"] = bstar;
+    summary["bekker_exact_bstar"] =
+        bstar > 0.0 ? scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth, bstar)
+                    : 0.0;
     std::printf("%-8s %12s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]", "drift [N]");
     for (const auto& p : sweep)
       std::printf("%-8.3f %12.3f %12.4f %12.3f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage,
                   p.drawbarPullDrift);
-    // Not steady: the pull's two half-window means differ by more than 5 % (of the pull, or of
-    // 5 % of the load where the pull is near zero).
-    for (const auto& p : sweep)
-      if (std::abs(p.drawbarPullDrift) > 0.05 * std::max(std::abs(p.drawbarPull), 0.05 * W))
-        std::fprintf(stderr,
-                     "scm: warning: slip %.3f: the drawbar pull drifts by %.3g N across the steady window (from "
-                     "%g s); lengthen 'duration' or move 'rig.steady_from'\n",
-                     p.slip, p.drawbarPullDrift, scene.rigSteadyFrom);
-    std::printf("Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm\n", perWheel,
-                1e3 * summary["bekker_exact"].get<double>());
+    scm::app::warnUntrustedCases(scenePath, scene, sweep, W);
+    std::printf("Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm with b = the width %.3f m, %.3f mm "
+                "with the run's b* %.4f m\n",
+                perWheel, 1e3 * summary["bekker_exact"].get<double>(), scene.wheelWidth,
+                1e3 * summary["bekker_exact_bstar"].get<double>(), bstar);
     if (plot && sweep.size() > 1) {
       summary["files"]["plot"] = "sweep.png";
       summary["plot"] = drawPlot("plot_slip_sweep.py", out);

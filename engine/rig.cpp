@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -39,10 +40,7 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
   for (std::size_t k = 0; k < nw; ++k)
     z_[k] = m.base.height(rig.startX + rig.wheelOffsets[k].x(), rig.wheelOffsets[k].y()) + rig.startZ;
   vz_.assign(nw, 0.0);
-  // Sinkage behind each slide's stiffness estimate: a running mean over the steps in contact,
-  // so that k (and the damping) do not jump when a wheel loses contact for a step (a jump
-  // correlated with the motion would bias the mean contact force away from the load).
-  zRef_.assign(nw, 1e-3);
+  response_.resize(nw);
   if (!rig.wheelPhases.empty() && rig.wheelPhases.size() != nw)
     throw std::invalid_argument("rig: one phase per wheel offset");
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));  // 137.5 deg
@@ -52,12 +50,89 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
   }
 }
 
+// Vertical slide k over the next step: m z'' = F_z(z) - W(t) - c z', backward Euler on the
+// damping and on the contact force as the footprint predicts it for the next step
+// (kernels/vertical_response.hpp): with dz the slide's move, v' = dz / dt,
+//   R(dz) = m (v' - v) / dt + c v' + W - max(0, F_z + dF(dz)) = 0,
+// solved by Newton's method kept inside a bracket (R grows with dz). The predicted force
+// knows the contact is one-sided and plastic (a wheel that rises by a few micrometres leaves
+// the nodes behind its lowest point; one that sinks re-loads them at full pressure), so the
+// slide neither overshoots into chatter nor hangs on a stiffness guessed from the sinkage.
+// c = 2 zeta sqrt(k m) with k the pressure law's stiffness over the covered nodes: no damping
+// without contact. A wheel with nothing within reach falls freely, but not through the
+// surface in one step: it stops a quarter cell below the highest the soil can be under it,
+// where the next step's footprint sees the soil and the predicted force takes over.
+void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, double mass) {
+  const StageClock clock(w_.timing.pose);  // the driver moving the body: the pose stage's
+  const double dt = dt_;
+  const Body& body = w_.bodies[k];
+  const BodyScratch& sc = w_.scratch[k];
+  kernels::VerticalResponse& resp = response_[k];
+  const double v = vz_[k];
+  // The slide moves down by at most this over the step (no support, the whole load).
+  const double reach = 1.01 * (std::max(0.0, -v) * dt + W / mass * dt * dt) + 1e-9;
+  if (sc.field.win.size() > 0) {
+    kernels::VerticalResponseInput in;
+    in.dt = dt;
+    in.velocity = Eigen::Vector3d(body.twist().linear.x(), body.twist().linear.y(), 0.0);  // dz is the slide's
+    in.omega = body.twist().angular;
+    in.reference = body.pose().position;
+    in.exponent = m_.soil.n;
+    const double b = std::max(c.bstar > 0.0 ? c.bstar : 0.5 * rig_.width, m_.soil.bMin);
+    in.modulus = std::max(0.0, m_.soil.kc / b + m_.soil.kphi);  // eq (4), gamma 1
+    resp.build(sc.field, sc.pressure, in, reach);
+  } else {
+    resp.build(sc.field, sc.pressure, {}, reach);  // empty
+  }
+  const double kPressure = resp.pressureStiffness();
+  const double damping = 2.0 * rig_.zeta * std::sqrt(kPressure * mass);
+  auto force = [&](double dz, double& slope) {
+    if (resp.empty()) return slope = 0.0, std::max(0.0, Fz);
+    const double f = Fz + resp.change(dz, &slope);
+    if (f <= 0.0) slope = 0.0;
+    return std::max(0.0, f);
+  };
+  const double a = mass / (dt * dt) + damping / dt;  // R = a dz - m v / dt + W - F(dz)
+  auto residual = [&](double dz, double& dR) {
+    double slope = 0.0;
+    const double r = a * dz - mass * v / dt + W - force(dz, slope);
+    dR = a - slope;
+    return r;
+  };
+  double dz = 0.0;
+  double r = -mass * v / dt + W - std::max(0.0, Fz);
+  double dR = a + (Fz > 0.0 ? resp.stiffness() : 0.0);
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  // The prediction is good to about a per cent; a solve to 1e-4 of the load is ample.
+  const double tol = 1e-4 * (W + std::abs(Fz)) + 1e-12;
+  for (int it = 0; it < 40 && std::abs(r) > tol; ++it) {
+    (r < 0.0 ? lo : hi) = dz;
+    double next = dz - r / dR;
+    if (!(next > lo && next < hi)) next = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : next;
+    if (next == dz) break;
+    dz = next;
+    r = residual(dz, dR);
+  }
+  vz_[k] = dz / dt;
+  if (sc.field.win.size() == 0) {
+    // Nothing found under the wheel this step: it falls freely, but not through the surface
+    // in one step. Above the highest the soil can be under it, it stops a quarter cell below
+    // that, where the next step's footprint sees the soil (and then the predicted force).
+    const Eigen::Vector3d& p = body.pose().position;
+    const double floor = m_.base.maxOver(p.x() - rig_.radius, p.y() - 0.5 * rig_.width, p.x() + rig_.radius,
+                                         p.y() + 0.5 * rig_.width) +
+                         HeightField::toMetres(w_.soil.maxOffsetBound());
+    const double stop = floor - 0.25 * m_.grid.spacing + rig_.radius;  // axle height there
+    if (z_[k] > stop) dz = std::max(dz, stop - z_[k]);
+  }
+  z_[k] += dz;
+}
+
 RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   const std::size_t nw = rig_.wheelOffsets.size();
   const double dt = dt_;
   const double share = rig_.mass * rig_.gravity / double(nw);  // load per wheel [N]
   const double massShare = rig_.mass / double(nw);
-  const double zRefRate = std::min(1.0, dt / 0.1);             // 0.1 s running mean
   const double t = w_.time + dt;
   {
     const StageClock clock(w_.timing.pose);
@@ -82,19 +157,7 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   for (std::size_t k = 0; k < nw; ++k) {
     const BodyContact& c = w_.contacts[k];
     const double Fz = c.contact.total.force.z();
-    // Vertical slide: m z'' = Fz(z) - W(t) - c z', backward Euler on the damping and on the
-    // contact force linearised with the tangent stiffness f k (Fz grows by f k per metre of
-    // sinkage): (m + dt c + dt^2 f k) v' = m v + dt (Fz - W). Stable at any dt, also on stiff
-    // soils whose one-sided contact would otherwise chatter step to step. k = (n + 1/2) W / z
-    // sets the damping (zeta); going down, the contact is stiffer than k (a descending wheel
-    // re-loads the nodes just behind its lowest point at full pressure), hence f > 1. The
-    // steady state (Fz = W) does not depend on f, only the path to it.
-    if (c.maxSinkage > 0) zRef_[k] += zRefRate * (std::max(c.maxSinkage, 1e-3) - zRef_[k]);
-    const double stiffness = (m_.soil.n + 0.5) * std::max(W, 1e-9) / zRef_[k];
-    const double damping = 2.0 * rig_.zeta * std::sqrt(stiffness * massShare);
-    const double tangent = rig_.stiffnessFactor * stiffness;
-    vz_[k] = (massShare * vz_[k] + dt * (Fz - W)) / (massShare + dt * damping + dt * dt * tangent);
-    z_[k] += dt * vz_[k];
+    slide(k, Fz, W, c, massShare);
     s.drawbarPull += c.contact.total.force.x();
     s.torque -= c.contact.total.moment.y();
     s.verticalForce += Fz;
@@ -105,7 +168,7 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
       const double met = laneHeight(m_, w_, axle.x() + rig_.radius, axle.y(), 0.5 * rig_.width);
       (*perWheel)[k] = {c.contact.total.force.x(), -c.contact.total.moment.y(), Fz, c.maxSinkage,
                         -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x()), met,
-                        met - (axle.z() - rig_.radius)};
+                        met - (axle.z() - rig_.radius), c.bstar};
     }
   }
   if (rig_.spin != RigSpin::Prescribed) {

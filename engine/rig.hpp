@@ -11,6 +11,7 @@
 
 #include "engine/model.hpp"
 #include "engine/world.hpp"
+#include "kernels/vertical_response.hpp"
 
 namespace scm {
 
@@ -29,9 +30,6 @@ struct RigSpec {
   double slip = 0.0;          // s = 1 - v / (omega r), in [-1, 1)
   double rampTime = 0.5;      // load ramp [s]
   double zeta = 1.0;          // damping ratio of the vertical motion
-  // Tangent stiffness of the implicit vertical update as a multiple of (n + 1/2) W / z [-],
-  // >= 1: with 1 a wheel chatters by micrometres and re-loads its rear arc (docs/model.md).
-  double stiffnessFactor = 4.0;
   double startX = 0.0;        // axle x at t = 0 [m]
   double startZ = 0.15;       // axle height at t = 0 above the undisturbed surface under it [m] (radius: touching)
   // Wheels on the carriage (a tethered rover: several), axle positions (x, y) relative to
@@ -61,16 +59,17 @@ struct RigWheelSample {
   // one radius ahead of the axle, beyond its contact front, and the depth of the wheel's
   // lowest point below it [m]. In a rut this is the rut the wheels ahead left.
   double surfaceAhead = 0.0, sinkageBelowMet = 0.0;
+  double bstar = 0.0;  // b* = 2A/U of its largest patch, eq (2) (0: no contact) [m]
 
   // Sums and scaling, for means over a window.
   RigWheelSample& operator+=(const RigWheelSample& o) {
     drawbarPull += o.drawbarPull, torque += o.torque, verticalForce += o.verticalForce, sinkage += o.sinkage;
-    rolling += o.rolling, surfaceAhead += o.surfaceAhead, sinkageBelowMet += o.sinkageBelowMet;
+    rolling += o.rolling, surfaceAhead += o.surfaceAhead, sinkageBelowMet += o.sinkageBelowMet, bstar += o.bstar;
     return *this;
   }
   RigWheelSample& operator*=(double f) {
     drawbarPull *= f, torque *= f, verticalForce *= f, sinkage *= f;
-    rolling *= f, surfaceAhead *= f, sinkageBelowMet *= f;
+    rolling *= f, surfaceAhead *= f, sinkageBelowMet *= f, bstar *= f;
     return *this;
   }
 };
@@ -91,6 +90,8 @@ class RigRun {
   RigRun(const Model& m, World& w, const RigSpec& rig, double dt);
   RigSample step(std::vector<RigWheelSample>* perWheel = nullptr);
   double omega() const { return omega_; }  // [rad/s]
+  // Wheel k's vertical force against its move over the next step, as the last step predicted it.
+  const kernels::VerticalResponse& response(std::size_t k) const { return response_.at(k); }
 
  private:
   const Model& m_;
@@ -98,7 +99,9 @@ class RigRun {
   RigSpec rig_;
   double dt_;
   double omega_;
-  std::vector<double> z_, vz_, zRef_;  // [m], [m/s], [m]
+  void slide(std::size_t k, double Fz, double W, const BodyContact& c, double mass);
+  std::vector<double> z_, vz_;  // [m], [m/s]
+  std::vector<kernels::VerticalResponse> response_;  // per wheel: the next step's force against its move
   std::vector<Eigen::Quaterniond> spin_;
 };
 

@@ -37,8 +37,11 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
     std::vector<RigWheelSample> wheels;
     double n = 0, measuredSlip = 0;
     double half[2] = {0, 0}, halfCount[2] = {0, 0};
-    p.drawbarPullMin = p.torqueMin = p.sinkageMin = 1e300;
-    p.drawbarPullMax = p.torqueMax = p.sinkageMax = -1e300;
+    p.drawbarPullMin = p.torqueMin = p.sinkageMin = p.verticalForceMin = 1e300;
+    p.drawbarPullMax = p.torqueMax = p.sinkageMax = p.verticalForceMax = -1e300;
+    double lost = 0;
+    // The trend's sums, about the window's start (time) and the first sample (sinkage).
+    double t0 = 0, z0 = 0, st = 0, sz = 0, stt = 0, stz = 0;
     for (int i = 0; i < steps; ++i) {
       const RigSample s = run.step(&wheels);
       if (onSample) onSample(c, s);
@@ -67,11 +70,24 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
       p.torqueMax = std::max(p.torqueMax, s.torque);
       p.sinkageMin = std::min(p.sinkageMin, s.sinkage);
       p.sinkageMax = std::max(p.sinkageMax, s.sinkage);
+      p.verticalForceMin = std::min(p.verticalForceMin, s.verticalForce);
+      p.verticalForceMax = std::max(p.verticalForceMax, s.verticalForce);
+      bool contact = true;
+      for (const RigWheelSample& wk : wheels) contact = contact && wk.verticalForce > 0.0;
+      lost += contact ? 0.0 : 1.0;
+      if (n == 1) t0 = s.time, z0 = s.sinkage;
+      const double tt = s.time - t0, zz = s.sinkage - z0;
+      st += tt, sz += zz, stt += tt * tt, stz += tt * zz;
     }
     if (caseDone) caseDone(c, r.slip, w);
     p.steadySteps = std::size_t(n);
     if (halfCount[0] > 0 && halfCount[1] > 0) p.drawbarPullDrift = half[1] / halfCount[1] - half[0] / halfCount[0];
+    if (n > 1) {
+      const double var = stt - st * st / n;
+      p.sinkageTrend = var > 0.0 ? (stz - st * sz / n) / var : 0.0;
+    }
     if (n > 0) {
+      p.contactLostShare = lost / n;
       for (auto& wheel : p.wheels) wheel *= 1.0 / n;
       p.drawbarPull /= n;
       p.torque /= n;

@@ -15,12 +15,23 @@ struct SweepPoint {
   double drawbarPull = 0.0, drawbarPullMin = 0.0, drawbarPullMax = 0.0;  // [N]
   double torque = 0.0, torqueMin = 0.0, torqueMax = 0.0;                 // [N m]
   double sinkage = 0.0, sinkageMin = 0.0, sinkageMax = 0.0;              // [m]
-  double verticalForce = 0.0;                                             // [N]
+  double verticalForce = 0.0, verticalForceMin = 0.0, verticalForceMax = 0.0;  // all wheels together [N]
+  // Whether the window can be trusted: the share of its steps in which some wheel had no
+  // vertical force (bouncing that a mean would hide), and the sinkage's trend (least-squares
+  // slope over the window [m/s]: a wheel still sinking or rising is not steady).
+  double contactLostShare = 0.0;
+  double sinkageTrend = 0.0;
   // Mean pull over the second half of the steady window minus that over the first [N]: near
   // zero when the window is steady.
   double drawbarPullDrift = 0.0;
   std::size_t steadySteps = 0;         // samples in the steady window
   std::vector<RigWheelSample> wheels;  // per wheel: means over the steady window
+  // b* of the wheels' largest patches, mean over the window and the wheels [m].
+  double bstar() const {
+    double sum = 0.0;
+    for (const RigWheelSample& w : wheels) sum += w.bstar;
+    return wheels.empty() ? 0.0 : sum / double(wheels.size());
+  }
 };
 
 struct WheelSpec {

@@ -217,15 +217,20 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
           {"files", {{"series", "series.csv"}}}};
 }
 
-nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep) {
+nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep,
+                               const std::vector<double>& bekkerBstar) {
+  auto bekkerBstarOf = [&](const SweepPoint& p) { return bekkerBstar.at(std::size_t(&p - sweep.data())); };
   std::ostringstream table;
   table << "slip,drawbar_pull_N,drawbar_pull_min_N,drawbar_pull_max_N,torque_Nm,torque_min_Nm,torque_max_Nm,"
-           "sinkage_m,sinkage_min_m,sinkage_max_m,vertical_force_N\n";
+           "sinkage_m,sinkage_min_m,sinkage_max_m,vertical_force_N,vertical_force_min_N,vertical_force_max_N,"
+           "contact_lost_share,sinkage_trend_m_per_s,bstar_m,bekker_exact_bstar_m\n";
   nlohmann::json list = nlohmann::json::array();
   for (const SweepPoint& p : sweep) {
     table << num(p.slip) << ',' << num(p.drawbarPull) << ',' << num(p.drawbarPullMin) << ',' << num(p.drawbarPullMax)
           << ',' << num(p.torque) << ',' << num(p.torqueMin) << ',' << num(p.torqueMax) << ',' << num(p.sinkage) << ','
-          << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << '\n';
+          << num(p.sinkageMin) << ',' << num(p.sinkageMax) << ',' << num(p.verticalForce) << ','
+          << num(p.verticalForceMin) << ',' << num(p.verticalForceMax) << ',' << num(p.contactLostShare) << ','
+          << num(p.sinkageTrend) << ',' << num(p.bstar()) << ',' << num(bekkerBstarOf(p)) << '\n';
     nlohmann::json wheels = nlohmann::json::array();
     for (std::size_t k = 0; k < p.wheels.size(); ++k) {
       const RigWheelSample& w = p.wheels[k];
@@ -247,6 +252,12 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
                     {"sinkage_min", p.sinkageMin},
                     {"sinkage_max", p.sinkageMax},
                     {"vertical_force", p.verticalForce},
+                    {"vertical_force_min", p.verticalForceMin},
+                    {"vertical_force_max", p.verticalForceMax},
+                    {"contact_lost_share", p.contactLostShare},
+                    {"sinkage_trend", p.sinkageTrend},
+                    {"bstar", p.bstar()},
+                    {"bekker_exact_bstar", bekkerBstarOf(p)},
                     {"drawbar_pull_drift", p.drawbarPullDrift},
                     {"steady_steps", p.steadySteps}});
   }

@@ -32,7 +32,9 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
 
 // sweep.csv, sweep_wheels.csv (rig_series.csv is streamed: io/rig_series_writer.hpp);
 // returns the summary (not yet written).
-nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep);
+// bekkerBstar: per case, Bekker's sinkage with the run's own mean b* as the plate size [m].
+nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep,
+                               const std::vector<double>& bekkerBstar);
 
 // summary.json's "timing": steps, wall and simulated seconds, real-time factor and the
 // seconds per stage (engine/timing.hpp).

@@ -227,9 +227,6 @@ void readRig(const JsonNode& n, SceneSpec& s) {
   r.rampTime = n.positive("ramp_time", r.rampTime);
   r.zeta = n.number("zeta", r.zeta);
   if (r.zeta < 0) throwInput(n.file, n.field("zeta"), formatValue(r.zeta), "damping ratio must be >= 0");
-  r.stiffnessFactor = n.number("stiffness_factor", r.stiffnessFactor);
-  if (!(r.stiffnessFactor >= 1))
-    throwInput(n.file, n.field("stiffness_factor"), formatValue(r.stiffnessFactor), "must be >= 1");
   r.startX = n.number("start_x", s.bodies[0].pose.position.x());
   r.startZ = n.number("start_z", r.radius);
   if (n.has("wheels")) {  // a multi-wheel carriage (tethered rover): axle (x, y) offsets [m]

@@ -12,7 +12,8 @@ add_library(scm_kernels STATIC
   marching_squares.cpp
   patches.cpp
   ray_caster.cpp
-  surface_mesh.cpp)
+  surface_mesh.cpp
+  vertical_response.cpp)
 target_include_directories(scm_kernels PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/scm>)

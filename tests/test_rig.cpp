@@ -46,12 +46,25 @@ double bekkerFormulaSinkage(const scm::Soil& s, double W, double r, double b) {
 
 struct Settled {
   double sinkage, spread, verticalForce;
-  double rearShare;  // share of the vertical force from nodes behind the axle [-]
+  double rearShare;          // share of the vertical force from nodes behind the axle [-]
+  double fzMin, fzMax;       // vertical force over the window [N]
+  std::size_t lostSteps;     // steps of the window without contact
+  double firstContact;       // time of the first step with contact [s]
+  std::size_t lostAfterContact;  // steps without contact after the first with it
 };
 
-Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration = 12.0, double stiffnessFactor = 4.0) {
+struct Roll {
+  double d = 0.005, dt = 0.01;
+  bool bekkerAssumptions = true;
+  double duration = 12.0;
+  double startZ = 0.15;    // axle height above the surface at t = 0 (the radius: touching) [m]
+  double mass = 100.0 / 9.81;
+};
+
+Settled roll(const Roll& o) {
+  const double d = o.d;
   scm::Model m = scm::testing::drySandTerrain(d, std::int64_t(1.2 / d) + 1, std::int64_t(0.4 / d) + 1, -0.3, -0.2);
-  if (bekkerAssumptions) {
+  if (o.bekkerAssumptions) {
     m.options.centrality = scm::kernels::Centrality::Uniform;
     m.options.contact.friction = false;
     m.options.contact.bulldozing = false;
@@ -61,24 +74,29 @@ Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration 
   scm::World w;
   w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
   scm::RigSpec rig;
-  rig.mass = 100.0 / 9.81;
+  rig.mass = o.mass;
   rig.gravity = 9.81;
   rig.speed = 0.05;
   rig.slip = 0.0;
   rig.startX = -0.1;
-  rig.stiffnessFactor = stiffnessFactor;
-  scm::RigRun run(m, w, rig, dt);
-  const int steps = int(std::lround(duration / dt));
+  rig.startZ = o.startZ;
+  scm::RigRun run(m, w, rig, o.dt);
+  const int steps = int(std::lround(o.duration / o.dt));
   // Steady: the last quarter.
-  double sum = 0, lo = 1e9, hi = -1e9, fz = 0, behind = 0, total = 0;
-  std::size_t count = 0;
+  double sum = 0, lo = 1e9, hi = -1e9, fz = 0, behind = 0, total = 0, fzMin = 1e300, fzMax = -1e300, first = -1;
+  std::size_t count = 0, lost = 0, lostAfter = 0;
   for (int i = 0; i < steps; ++i) {
     const scm::RigSample s = run.step();
-    if (s.time < duration - 0.25 * duration) continue;
+    if (first < 0 && s.verticalForce > 0) first = s.time;
+    if (first >= 0 && !(s.verticalForce > 0)) ++lostAfter;
+    if (s.time < o.duration - 0.25 * o.duration) continue;
     sum += s.sinkage;
     fz += s.verticalForce;
     lo = std::min(lo, s.sinkage);
     hi = std::max(hi, s.sinkage);
+    fzMin = std::min(fzMin, s.verticalForce);
+    fzMax = std::max(fzMax, s.verticalForce);
+    lost += s.verticalForce > 0 ? 0 : 1;
     ++count;
     const scm::BodyScratch& sc = w.scratch[0];
     const double axle = w.bodies[0].pose().position.x();
@@ -88,7 +106,13 @@ Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration 
       if (sc.field.win.x0 + sc.field.win.li(k) * d < axle) behind += sc.force[k].z();
     }
   }
-  return {sum / double(count), hi - lo, fz / double(count), behind / total};
+  return {sum / double(count), hi - lo, fz / double(count), behind / total, fzMin, fzMax, lost, first, lostAfter};
+}
+
+Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration = 12.0) {
+  Roll o;
+  o.d = d, o.dt = dt, o.bekkerAssumptions = bekkerAssumptions, o.duration = duration;
+  return roll(o);
 }
 
 }  // namespace
@@ -121,34 +145,62 @@ TEST(Rig, SinkageAgainstBekkerAtThreeSpacings) {
   }
 }
 
-TEST(Rig, TangentStiffnessKeepsTheRearArcUnloaded) {
-  // With the contact force linearised with k = (n + 1/2) W / z alone, the carriage chatters by
-  // micrometres at 2.5 mm (docs/model.md); the tangent stiffness 4 k (RigSpec::stiffnessFactor)
-  // keeps the wheel closer to Bekker's sinkage with the rear arc all but unloaded. (With the
-  // sampled sub-cell footprint the chatter also re-loaded the nodes behind the lowest point,
-  // more than twice the share of f = 4; the traced footprint does not.)
-  const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
-  const Settled soft = rollSlowly(0.0025, 0.01, true, 12.0, 1.0);
-  const Settled stiff = rollSlowly(0.0025, 0.01, true, 12.0, 4.0);
-  const Settled stiffer = rollSlowly(0.0025, 0.01, true, 12.0, 16.0);
-  for (auto [f, s] : {std::pair{1, soft}, std::pair{4, stiff}, std::pair{16, stiffer}})
-    std::printf("2.5 mm, dt 0.01 s, f %2d: sinkage %.3f mm (%+.2f %%), %.2f %% of F_z behind the axle\n", f,
-                1e3 * s.sinkage, 100 * (s.sinkage / exact - 1), 100 * s.rearShare);
-  EXPECT_LT(stiff.rearShare, 0.015);
-  EXPECT_LT(std::abs(stiff.sinkage / exact - 1), std::abs(soft.sinkage / exact - 1));
-  EXPECT_NEAR(stiffer.sinkage / stiff.sinkage, 1.0, 0.005);  // the steady state does not depend on f
-}
 
 TEST(Rig, CarriageIsStableAcrossTimeSteps) {
+  // The slide is integrated against the force the footprint predicts for the next step
+  // (kernels/vertical_response.hpp): steady at dt 1e-2 and 1e-3 s alike, every step of the
+  // window in contact, the force within a few per cent of the load, and the same sinkage.
+  // (The approach to it takes ~0.5 s, a rolling distance of about the contact's length: a
+  // wheel that sinks re-loads the soil behind its lowest point, which acts as a damper of
+  // p b r / v; so 12 s, not 4.)
   double ref = 0;
-  for (double dt : {1e-2, 1e-3, 1e-4}) {
-    const Settled s = rollSlowly(0.005, dt, true, 4.0);
-    std::printf("dt %.0e: steady sinkage %.3f mm, band %.3f mm\n", dt, 1e3 * s.sinkage, 1e3 * s.spread);
+  for (double dt : {1e-2, 1e-3}) {
+    const Settled s = rollSlowly(0.005, dt, true, 12.0);
+    std::printf("dt %.0e: steady sinkage %.3f mm, band %.3f mm, Fz %.1f..%.1f N, %zu steps without contact\n", dt,
+                1e3 * s.sinkage, 1e3 * s.spread, s.fzMin, s.fzMax, s.lostSteps);
     EXPECT_TRUE(std::isfinite(s.sinkage));
-    EXPECT_LT(s.spread, 0.1 * s.sinkage);  // bounded oscillation
+    EXPECT_EQ(s.lostSteps, 0u);
+    EXPECT_GT(s.fzMin, 95.0);
+    EXPECT_LT(s.fzMax, 105.0);
+    EXPECT_LT(s.spread, 0.01 * s.sinkage);
     if (ref == 0) ref = s.sinkage;
-    EXPECT_NEAR(s.sinkage / ref, 1.0, 0.02);
+    EXPECT_NEAR(s.sinkage / ref, 1.0, 0.015);
   }
+}
+
+TEST(Rig, FineGridAtALargeStepDoesNotChatter) {
+  // 1.25 mm at dt 0.01 s: a wheel advances 0.5 mm a step, less than half a cell, and the
+  // contact's one-step stiffness (~p b r / (v dt), 2e5 N/m) exceeds m / dt^2 (1e5 N/m). With
+  // a stiffness guessed from the sinkage the force alternated between 0 and 200 N; now every
+  // step is in contact, and the sinkage is closer to Bekker's than at 5 mm (first order in d).
+  const double exact = bekkerExactSinkage(drySand(), 100, 0.15, 0.1);
+  const Settled fine = rollSlowly(0.00125, 0.01, true);
+  const Settled coarse = rollSlowly(0.005, 0.01, true);
+  std::printf("1.25 mm: %.3f mm (%+.2f %%), Fz %.1f..%.1f N, %zu steps without contact; 5 mm: %.3f mm (%+.2f %%)\n",
+              1e3 * fine.sinkage, 100 * (fine.sinkage / exact - 1), fine.fzMin, fine.fzMax, fine.lostSteps,
+              1e3 * coarse.sinkage, 100 * (coarse.sinkage / exact - 1));
+  EXPECT_EQ(fine.lostSteps, 0u);
+  EXPECT_GT(fine.fzMin, 95.0);
+  EXPECT_LT(fine.fzMax, 105.0);
+  EXPECT_LT(std::abs(fine.sinkage / exact - 1), std::abs(coarse.sinkage / exact - 1));
+}
+
+TEST(Rig, DroppedWheelFallsLandsAndSettlesWithoutBouncing) {
+  // Started 0.1 m above the soil: it falls freely under its (ramped) weight, lands when the
+  // ballistic fall says, never leaves the soil again, and rolls on at Bekker's sinkage.
+  Roll o;
+  o.startZ = 0.25;
+  const Settled s = roll(o);
+  const double g = 9.81, ramp = 0.5;  // the rig's default load ramp [s]
+  const double touch = std::cbrt(6.0 * ramp * 0.1 / g);  // z0 - g t^3 / (6 T) = surface, t < T
+  const Settled touching = rollSlowly(0.005, 0.01, true);
+  std::printf("first contact at %.3f s (ballistic %.3f s); steady %.3f mm against %.3f mm started touching, %zu "
+              "steps without contact after it\n",
+              s.firstContact, touch, 1e3 * s.sinkage, 1e3 * touching.sinkage, s.lostAfterContact);
+  EXPECT_GE(s.firstContact, touch - 1e-9);
+  EXPECT_LE(s.firstContact, touch + 0.02);
+  EXPECT_EQ(s.lostAfterContact, 0u);
+  EXPECT_NEAR(s.sinkage / touching.sinkage, 1.0, 0.005);
 }
 
 TEST(Rig, TowedWheelFindsItsSpinAndNeedsPulling) {

@@ -28,7 +28,13 @@ std::vector<scm::SweepPoint> sweep(const scm::TriangleMesh& mesh) {
 void expectRiseAndLevel(const std::vector<scm::SweepPoint>& s, const char* what) {
   for (std::size_t k = 1; k < s.size(); ++k) {
     EXPECT_GT(s[k].drawbarPull, s[k - 1].drawbarPull) << what << " slip " << s[k].slip;
-    EXPECT_GT(s[k].torque, s[k - 1].torque) << what << " slip " << s[k].slip;
+    // The torque rises while the shear builds up (j ~ K); once it saturates (j >> K at high
+    // slip, Janosi-Hanamoto) it levels off: from 0.5 to 0.8 the grousered wheel's changes by
+    // about 1 %, either way.
+    if (s[k].slip <= 0.5)
+      EXPECT_GT(s[k].torque, s[k - 1].torque) << what << " slip " << s[k].slip;
+    else
+      EXPECT_GT(s[k].torque, 0.97 * s[k - 1].torque) << what << " slip " << s[k].slip;
   }
   const double first = (s[1].drawbarPull - s[0].drawbarPull) / (s[1].slip - s[0].slip);
   const double last = (s[3].drawbarPull - s[2].drawbarPull) / (s[3].slip - s[2].slip);

@@ -98,8 +98,8 @@ JSON
 }
 rig_scene "$work/rig_slip.json" '"slips": [0.1, 1.5]'
 expect rig_slip_out_of_range "$work/rig_slip.json" "'rig.slips[1]'" "1.5"
-rig_scene "$work/rig_stiffness.json" '"stiffness_factor": 0.5'
-expect rig_stiffness_factor "$work/rig_stiffness.json" "'rig.stiffness_factor'" "0.5"
+rig_scene "$work/rig_zeta.json" '"zeta": -1'
+expect rig_negative_zeta "$work/rig_zeta.json" "'rig.zeta'" "-1"
 rig_scene "$work/rig_wheels.json" '"wheels": [[0.1, 0.0], [0.2]]'
 expect rig_bad_wheel_offset "$work/rig_wheels.json" "'rig.wheels[1]" 
 
