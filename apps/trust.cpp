@@ -13,6 +13,9 @@ int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, cons
     std::fprintf(stderr, "scm: warning: %s: slip %.3f: %s\n", file.c_str(), p.slip, what);
     ++count;
   };
+  // On a DEM the window is a route, not a steady state: its force, sinkage and pull follow the
+  // ground, so only the checks that hold anywhere (contact, validity) apply there.
+  const bool steadyTest = scene.model.base.isFlat();
   char line[512];
   for (const SweepPoint& p : sweep) {
     if (p.steadySteps == 0) continue;
@@ -23,14 +26,14 @@ int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, cons
                     100.0 * p.contactLostShare, scene.rigSteadyFrom);
       warn(p, line);
     }
-    if (p.verticalForceMax - p.verticalForceMin > limits.forceSwing * load) {
+    if (steadyTest && p.verticalForceMax - p.verticalForceMin > limits.forceSwing * load) {
       std::snprintf(line, sizeof line,
                     "the vertical force swings between %.4g and %.4g N over the steady window, more than %.0f %% of the "
                     "load %.4g N",
                     p.verticalForceMin, p.verticalForceMax, 100.0 * limits.forceSwing, load);
       warn(p, line);
     }
-    if (window > 0.0 && std::abs(p.sinkageTrend) * window > limits.trend * std::abs(p.sinkage)) {
+    if (steadyTest && window > 0.0 && std::abs(p.sinkageTrend) * window > limits.trend * std::abs(p.sinkage)) {
       std::snprintf(line, sizeof line,
                     "the sinkage still %s by %.3g mm/s (%.2f %% of it over the steady window from %g s): not steady; "
                     "lengthen 'duration' or move 'rig.steady_from'",
@@ -39,7 +42,7 @@ int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, cons
                     scene.rigSteadyFrom);
       warn(p, line);
     }
-    if (std::abs(p.drawbarPullDrift) > limits.drift * std::max(std::abs(p.drawbarPull), 0.05 * load)) {
+    if (steadyTest && std::abs(p.drawbarPullDrift) > limits.drift * std::max(std::abs(p.drawbarPull), 0.05 * load)) {
       std::snprintf(line, sizeof line,
                     "the drawbar pull drifts by %.3g N across the steady window (from %g s); lengthen 'duration' or "
                     "move 'rig.steady_from'",

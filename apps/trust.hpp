@@ -16,7 +16,8 @@ struct TrustLimits {
   double drift = 0.05;       // pull's half-window drift, as a share of the pull (or of 5 % of the load) [-]
 };
 
-// Returns the number of warnings printed. load: the whole carriage's W [N].
+// Returns the number of warnings printed. load: the whole carriage's W [N]. On a DEM base (a
+// traverse: the window follows the ground) only the contact and validity checks apply.
 int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, const std::vector<SweepPoint>& sweep,
                        double load, const TrustLimits& limits = {});
 

@@ -30,8 +30,11 @@ add_test(NAME cli.rover_contract
 add_test(NAME cli.throughput_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/throughput_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.trust_warnings
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/trust_warnings.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.bad_inputs cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
-  cli.wheel_rig_contract cli.rover_contract cli.throughput_contract PROPERTIES TIMEOUT 600)
+  cli.wheel_rig_contract cli.rover_contract cli.throughput_contract cli.trust_warnings PROPERTIES TIMEOUT 600)
 
 # The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with
 # `ctest --test-dir build -L long`). About 2 and 15 minutes on 2 cores.
@@ -41,6 +44,11 @@ foreach(scene rover-traverse-100m rover-traverse-1km)
             ${CMAKE_CURRENT_BINARY_DIR} ${scene})
   set_tests_properties(long.${scene} PROPERTIES LABELS long TIMEOUT 7200)
 endforeach()
+# The Bekker wheel's convergence in grid spacing x time step (scripts/convergence.py), ~5 minutes.
+add_test(NAME long.convergence
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence_check.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(long.convergence PROPERTIES LABELS long TIMEOUT 3600)
 
 # The installed package: find_package(scm) -> scm::scm in a separate project.
 add_test(NAME install.consumer
