@@ -30,11 +30,14 @@ add_test(NAME cli.rover_contract
 add_test(NAME cli.throughput_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/throughput_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.extremes
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/extremes.py $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli.trust_warnings
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/trust_warnings.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.bad_inputs cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
-  cli.wheel_rig_contract cli.rover_contract cli.throughput_contract cli.trust_warnings PROPERTIES TIMEOUT 600)
+  cli.wheel_rig_contract cli.rover_contract cli.throughput_contract cli.trust_warnings cli.extremes PROPERTIES TIMEOUT 600)
 
 # The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with
 # `ctest --test-dir build -L long`). About 2 and 15 minutes on 2 cores.
@@ -49,6 +52,16 @@ add_test(NAME long.convergence
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence_check.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(long.convergence PROPERTIES LABELS long TIMEOUT 3600)
+# The speed/accuracy trade's generator (scripts/tradeoffs.py, ~1 minute), into the build folder.
+add_test(NAME long.tradeoffs
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/tradeoffs.py --scm $<TARGET_FILE:scm_cli>
+          --out ${CMAKE_CURRENT_BINARY_DIR}/tradeoffs --doc ${CMAKE_CURRENT_BINARY_DIR}/tradeoffs/tradeoffs.md)
+set_tests_properties(long.tradeoffs PROPERTIES LABELS long TIMEOUT 3600)
+# The stability matrix's slow corners (a 1 mm grid, dt 1e-5 s), beside its quick cases.
+add_test(NAME long.extremes
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/extremes.py $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/long --long)
+set_tests_properties(long.extremes PROPERTIES LABELS long TIMEOUT 3600)
 
 # The installed package: find_package(scm) -> scm::scm in a separate project.
 add_test(NAME install.consumer

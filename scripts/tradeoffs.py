@@ -1,0 +1,290 @@
+#!/usr/bin/env python3
+"""The speed/accuracy trade (issue 9): every costly switch of the model, measured.
+
+Three cases with references, each run at a baseline setting and at one change of it at a
+time (footprint method, the sampled sub-cell lattice's samples, grid spacing, dt,
+centrality, deposition / erosion, the erosion pass cap), with `scm run` on one thread:
+
+  bevameter  the 0.15 m probe of probe-press-dry-sand.json pushed 2 cm into dry sand: its
+             force against the ideal curve pi r^2 (kc/r + kphi) z^n
+  bekker     the Bekker wheel of wheel-sinkage-dry-sand.json (Bekker's assumptions) for 8 s:
+             its steady sinkage against Bekker's with the run's own b* (bekker_exact_bstar)
+  pull       the wheel of wheel-slip-sweep.json at slip 0.2 (Janosi-Hanamoto, bulldozing,
+             deposition, erosion) for 6 s: its steady drawbar pull against the same case at
+             the finest setting (2.5 mm, dt 1e-3 s)
+
+Cost is the engine's own timing: the stages' seconds (summary.json timing.stages, summed; the
+run's set-up left out) per simulated second, in ms (1000 / the real-time factor), since the
+settings differ in dt; per step beside it. Writes OUT/tradeoffs.csv,
+OUT/tradeoffs.json and OUT/tradeoffs.png (error against us per step, one point per setting,
+the Pareto front drawn; needs Debian's python3-matplotlib: run with /usr/bin/python3), and
+with --doc FILE the Markdown page (docs/tradeoffs.md) from these results.
+
+  /usr/bin/python3 scripts/tradeoffs.py --out out/tradeoffs --doc docs/tradeoffs.md   # ~1 min
+  /usr/bin/python3 scripts/tradeoffs.py --out out/tradeoffs --replot --doc docs/tradeoffs.md
+
+Time nothing else beside it: one run at a time (--jobs 1), each on one thread.
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENES = os.path.join(ROOT, "datasets", "scenes")
+SOILS = os.path.join(ROOT, "datasets", "soils")
+
+# name, what it changes (applied to a scene's "options", top level and terrain), per case
+SETTINGS = [
+    ("baseline", "5 mm, dt 0.01 s, sub-cell traced", {}),
+    ("columns", "footprint: columns (the paper's)", {"options": {"footprint": "columns"}}),
+    ("rays", "footprint: rays (whole cells)", {"options": {"footprint": "rays"}}),
+    ("lattice-2", "sub-cell sampled lattice, 2 samples", {"options": {"subcell_traced": False, "subcell_samples": 2}}),
+    ("lattice-4", "sub-cell sampled lattice, 4 samples", {"options": {"subcell_traced": False, "subcell_samples": 4}}),
+    ("lattice-8", "sub-cell sampled lattice, 8 samples", {"options": {"subcell_traced": False, "subcell_samples": 8}}),
+    ("grid-10mm", "grid 10 mm", {"spacing": 0.01}),
+    ("grid-2.5mm", "grid 2.5 mm", {"spacing": 0.0025}),
+    ("dt-1e-3", "dt 1e-3 s", {"dt": 0.001}),
+    ("grid-10mm-dt-1e-3", "grid 10 mm, dt 1e-3 s", {"spacing": 0.01, "dt": 0.001}),
+    ("centrality-flip", "centrality: the other one (paper <-> uniform)", {"flip_centrality": True}),
+    ("no-deposition", "deposition and erosion off", {"options": {"deposition": False, "erosion": False}}),
+    ("no-erosion", "erosion off", {"options": {"erosion": False}}),
+    ("erosion-cap-5", "erosion: at most 5 passes a step", {"options": {"erosion_max_iterations": 5}}),
+]
+REFERENCE_PULL = {"spacing": 0.0025, "dt": 0.001}
+
+
+def load_scene(name):
+    path = os.path.join(SCENES, name + ".json")
+    s = json.load(open(path))
+    s["soil"] = os.path.normpath(os.path.join(os.path.dirname(path), s["soil"]))
+    s["outputs"] = {"png": False, "vdb": False}
+    return s
+
+
+def case_scene(case, change):
+    if case == "bevameter":
+        s = load_scene("probe-press-dry-sand")
+    elif case == "bekker":
+        s = load_scene("wheel-sinkage-dry-sand")
+        s["duration"] = 8.0
+        s["rig"]["steady_from"] = 6.0
+    else:
+        s = load_scene("wheel-slip-sweep")
+        s["rig"]["slips"] = [0.2]
+        s["duration"] = 6.0
+        s["rig"]["steady_from"] = 4.0
+    s["terrain"]["spacing"] = change.get("spacing", s["terrain"]["spacing"])
+    if "dt" in change:
+        if case == "bevameter":  # prescribed motion: the same 2 cm in steps of dt
+            s["steps"] = int(round(s["steps"] * s["dt"] / change["dt"]))
+        s["dt"] = change["dt"]
+        if "rig" in s:
+            s["outputs"]["series_every"] = max(1, round(0.01 / change["dt"]))
+    s["options"].update(change.get("options", {}))
+    if change.get("flip_centrality"):
+        s["options"]["centrality"] = "uniform" if s["options"].get("centrality", "paper") == "paper" else "paper"
+    return s
+
+
+def run(scm, case, name, change, folder):
+    s = case_scene(case, change)
+    path = os.path.join(folder, f"{case}-{name}.json")
+    json.dump(s, open(path, "w"))
+    out = os.path.join(folder, f"out-{case}-{name}")
+    p = subprocess.run([scm, "run", path, "--out", out, "--threads", "1", "--no-plot"],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        sys.exit(f"tradeoffs: {path}: scm exited {p.returncode}: {p.stderr}")
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    t = summary["timing"]
+    # The stages' time per step: the step's cost without the run's set-up (scene, mesh, terrain),
+    # which a 20-step press would otherwise be dominated by.
+    # Compared across dt, what counts is the cost per simulated second (1 / the real-time factor).
+    row = {"case": case, "setting": name, "us_per_step": 1e6 * sum(t["stages"].values()) / max(1, t["steps"]),
+           "cost": 1e3 * sum(t["stages"].values()) / max(1e-12, t["simulated_seconds"]),
+           "warnings": [l for l in p.stderr.splitlines() if l.startswith("scm: warning:")]}
+    if case == "bevameter":
+        rows = list(csv.DictReader(open(os.path.join(out, "series.csv"))))
+        last = rows[-1]
+        z, f = float(last["sinkage_m"]), float(last["fz_N"])
+        soil = json.load(open(s["soil"]))
+        r = 0.075
+        ideal = math.pi * r * r * (soil["kc"] / r + soil["kphi"]) * z ** soil["n"]
+        row.update(value=f, reference=ideal, error=f / ideal - 1.0, quantity="probe force at 2 cm [N]")
+    elif case == "bekker":
+        row.update(value=summary["sinkage"], reference=summary["bekker_exact_bstar"],
+                   error=summary["sinkage"] / summary["bekker_exact_bstar"] - 1.0, quantity="steady sinkage [m]")
+    else:
+        row.update(value=summary["drawbar_pull"], quantity="steady drawbar pull at slip 0.2 [N]")
+    return row
+
+
+def pareto(rows):
+    """The settings no other setting beats in both cost and |error|."""
+    front = []
+    for r in rows:
+        if not any(o is not r and o["cost"] <= r["cost"] and abs(o["error"]) <= abs(r["error"])
+                   and (o["cost"] < r["cost"] or abs(o["error"]) < abs(r["error"])) for o in rows):
+            front.append(r)
+    return sorted(front, key=lambda r: r["cost"])
+
+
+def plot(rows, path):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return False
+    cases = ["bevameter", "bekker", "pull"]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    for ax, case in zip(axes, cases):
+        rs = [r for r in rows if r["case"] == case and r["setting"] != "reference"]  # the reference: error 0 by definition
+        for r in rs:
+            e = max(100 * abs(r["error"]), 1e-3)
+            ax.loglog(r["cost"], e, "o", color="C1" if r["warnings"] else "C0")
+            ax.annotate(r["setting"], (r["cost"], e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        front = pareto([r for r in rs if not r["warnings"]])
+        ax.loglog([r["cost"] for r in front], [max(100 * abs(r["error"]), 1e-3) for r in front], "k--", lw=0.8)
+        ax.set_xlabel("cost [ms of compute per simulated s, 1 thread]")
+        ax.set_ylabel("|error| [%]")
+        ax.set_title({"bevameter": "bevameter: force vs ideal curve", "bekker": "wheel: sinkage vs Bekker (b*)",
+                      "pull": "rig: pull vs finest setting"}[case])
+        ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return True
+
+
+def doc(rows, path, image):
+    described = {n: d for n, d, _ in SETTINGS}
+    lines = [
+        "# The speed/accuracy trade",
+        "",
+        "Generated by `scripts/tradeoffs.py` (do not edit by hand; rerun it after a change:",
+        "`/usr/bin/python3 scripts/tradeoffs.py --out out/tradeoffs --doc docs/tradeoffs.md`, about a minute",
+        "on this machine, one run at a time on one thread). Every costly part of the model is a scene switch",
+        "(`docs/scenes.md`); here each is changed alone from a baseline, on three cases with references:",
+        "",
+        "- **bevameter**: the 0.15 m probe of `probe-press-dry-sand.json` pushed 2 cm into dry sand; error of its",
+        "  force against the ideal curve `π r² (kc/r + kphi) z^n`.",
+        "- **bekker**: the wheel of `wheel-sinkage-dry-sand.json` (Bekker's assumptions: uniform centrality, no",
+        "  friction, bulldozing, deposition or erosion) for 8 s; error of its steady sinkage against Bekker's",
+        "  with the run's own plate size b* (`bekker_exact_bstar`, `docs/model.md`).",
+        "- **pull**: the wheel of `wheel-slip-sweep.json` at slip 0.2 (Janosi–Hanamoto, bulldozing, deposition,",
+        "  erosion) for 6 s; error of its steady drawbar pull against the same case at 2.5 mm and dt 1e-3 s.",
+        "",
+        "Baseline: 5 mm grid, dt 0.01 s, the traced sub-cell footprint, each scene's own centrality (paper for",
+        "the bevameter and the pull, uniform for the Bekker wheel), deposition and erosion as the scene has them,",
+        "erosion capped at 50 passes a step. Cost: the stages' time per step from the engine's own timing",
+        "(`summary.json` `timing.stages`, summed: set-up left out), one thread, on the machine that",
+        "generated the page (2 cores, one run at a time); a setting that does not apply to a case (erosion on a case",
+        "without it) costs and changes nothing there. A run that warned (`scm: warning:`) is marked ⚠.",
+        "",
+        "Cost in ms of compute per simulated second (1000 / the real-time factor; µs per step in brackets).",
+        "",
+        "| setting | bevameter: cost | error | bekker: cost | error | pull: cost | error |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    by = {(r["case"], r["setting"]): r for r in rows}
+    for name, _, _ in SETTINGS:
+        cells = []
+        for case in ("bevameter", "bekker", "pull"):
+            r = by.get((case, name))
+            if r is None:
+                cells += ["–", "–"]
+                continue
+            cells += [f"{r['cost']:.0f} ({r['us_per_step']:.0f})",
+                      f"{100 * r['error']:+.2f} %" + (" ⚠" if r["warnings"] else "")]
+        lines.append(f"| {described[name]} | " + " | ".join(cells) + " |")
+    ref = by.get(("pull", "reference"))
+    if ref:
+        lines += ["", f"The pull's reference (2.5 mm, dt 1e-3 s): {ref['value']:.2f} N at {ref['cost']:.0f} ms per "
+                      f"simulated second ({ref['us_per_step']:.0f} µs per step)."]
+    lines += ["", f"![error against cost, one point per setting; dashed: the Pareto front of the runs that did not "
+                  f"warn]({image})", "",
+              "## Which switches to pick", "",
+              "The cheapest setting of the table within each bar (runs that warned left out), then the Pareto front.",
+              "A setting can land near its reference by errors that cancel at this one grid (the whole-cell `rays`",
+              "footprint for the wheel's sinkage); the convergence study in `docs/model.md` says which ones converge.",
+              ""]
+    for case, what in (("bevameter", "a pressed plate or probe"), ("bekker", "a rolling wheel's sinkage"),
+                       ("pull", "a driven wheel's drawbar pull")):
+        rs = [r for r in rows if r["case"] == case and r["setting"] != "reference" and not r["warnings"]]
+        front = pareto(rs)
+        for bar in (0.05, 0.01, 0.002):
+            ok = [r for r in rs if abs(r["error"]) <= bar]
+            if ok:
+                best = min(ok, key=lambda r: r["cost"])
+                lines.append(f"- {what}, within {100 * bar:g} %: **{described[best['setting']]}** "
+                             f"({best['cost']:.0f} ms per simulated s, {100 * best['error']:+.2f} %).")
+            else:
+                lines.append(f"- {what}, within {100 * bar:g} %: none of these settings; the best is "
+                             f"{described[min(rs, key=lambda r: abs(r['error']))['setting']]}.")
+        lines.append(f"  Pareto front: " + ", ".join(f"{r['setting']} ({r['cost']:.0f} ms, "
+                                                       f"{100 * r['error']:+.2f} %)" for r in front) + ".")
+    lines += ["", "Read with the convergence study in `docs/model.md`: the wheel's error at dt 0.01 s has a floor",
+              "set by the step (about 1 %), which only a smaller dt lowers. The pull's reference is not itself",
+              "converged: the drawbar pull depends on dt through deposition and erosion, which act once per",
+              "step (the soil displaced in a step is heaped on the border and relaxed before the next step",
+              "presses it), and deposition carries about half the pull at this slip (`no-deposition`); the same",
+              "holds for the binary before the predicted-force slide (61e95cc: 20.65 N at dt 0.01 s, 14.36 N at",
+              "1e-3 s, 5 mm). Measure the pull at the dt the application runs at.", ""]
+    open(path, "w").write("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scm", default=os.path.join(ROOT, "build", "scm"))
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--doc", help="write the Markdown page here (e.g. docs/tradeoffs.md)")
+    ap.add_argument("--jobs", type=int, default=1, help="runs at once (2 halves the time, but the cores are then shared)")
+    ap.add_argument("--replot", action="store_true", help="only redraw and rewrite from OUT/tradeoffs.json")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    if a.replot:
+        rows = json.load(open(os.path.join(a.out, "tradeoffs.json")))["runs"]
+    else:
+        jobs = [(case, name, change) for case in ("bevameter", "bekker", "pull") for name, _, change in SETTINGS]
+        jobs.append(("pull", "reference", REFERENCE_PULL))
+        rows = []
+        with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            futures = [pool.submit(run, a.scm, c, n, ch, a.out) for c, n, ch in jobs]
+            for i, f in enumerate(futures):
+                rows.append(f.result())
+                if sys.stderr.isatty():
+                    print(f"\r{i + 1}/{len(jobs)} runs", end="", file=sys.stderr, flush=True)
+        if sys.stderr.isatty():
+            print(file=sys.stderr)
+        ref = next(r for r in rows if r["case"] == "pull" and r["setting"] == "reference")
+        for r in rows:
+            if r["case"] == "pull":
+                r["reference"] = ref["value"]
+                r["error"] = r["value"] / ref["value"] - 1.0
+        keys = ["case", "setting", "cost", "us_per_step", "value", "reference", "error", "quantity"]
+        with open(os.path.join(a.out, "tradeoffs.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(keys + ["warnings"])
+            for r in rows:
+                w.writerow([r[k] for k in keys] + [len(r["warnings"])])
+        json.dump({"runs": rows}, open(os.path.join(a.out, "tradeoffs.json"), "w"), indent=1)
+    png = os.path.join(a.out, "tradeoffs.png")
+    drawn = plot(rows, png)
+    if a.doc:
+        image = "img/tradeoffs.png"
+        if drawn:
+            import shutil
+            shutil.copy(png, os.path.join(os.path.dirname(os.path.abspath(a.doc)), image))
+        doc(rows, a.doc, image)
+    for r in rows:
+        print(f"{r['case']:10s} {r['setting']:20s} {r['cost']:8.0f} ms/s {r['us_per_step']:8.0f} us  {100 * r['error']:+7.2f} %"
+              + ("  (warned)" if r["warnings"] else ""))
+
+
+if __name__ == "__main__":
+    main()
