@@ -1,5 +1,7 @@
 #include "engine/rig.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,7 +65,6 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
 // surface in one step: it stops a quarter cell below the highest the soil can be under it,
 // where the next step's footprint sees the soil and the predicted force takes over.
 void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, double mass) {
-  const StageClock clock(w_.timing.pose);  // the driver moving the body: the pose stage's
   const double dt = dt_;
   const Body& body = w_.bodies[k];
   const BodyScratch& sc = w_.scratch[k];
@@ -153,11 +154,20 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   s.x = rig_.startX + rig_.speed * t;
   s.z = z_[0];
   if (perWheel) perWheel->resize(nw);
+  {
+    // The slides, each on its own wheel's state (in parallel for a rover: nothing shared), timed
+    // as the pose stage's (the driver moving the bodies).
+    const StageClock clock(w_.timing.pose);
+    auto slideWheel = [&](std::size_t k) { slide(k, w_.contacts[k].contact.total.force.z(), W, w_.contacts[k], massShare); };
+    if (nw > 1)
+      tbb::parallel_for(std::size_t(0), nw, slideWheel);
+    else
+      slideWheel(0);
+  }
   double soilTorque = 0.0;
   for (std::size_t k = 0; k < nw; ++k) {
     const BodyContact& c = w_.contacts[k];
     const double Fz = c.contact.total.force.z();
-    slide(k, Fz, W, c, massShare);
     s.drawbarPull += c.contact.total.force.x();
     s.torque -= c.contact.total.moment.y();
     s.verticalForce += Fz;

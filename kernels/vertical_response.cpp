@@ -67,10 +67,13 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
       const std::size_t k = w.index(li, lj);
       const double s = s_[k];
       if (s == kMiss) continue;
-      // The penetration's change across the cell: central differences where both neighbours
-      // were hit, one-sided where one was.
       const double sl = li > 0 ? s_[k - 1] : kMiss, sr = li + 1 < w.nx ? s_[k + 1] : kMiss;
       const double sd = lj > 0 ? s_[k - std::size_t(w.nx)] : kMiss, su = lj + 1 < w.ny ? s_[k + std::size_t(w.nx)] : kMiss;
+      // Clear of the body for any move within reach, and so are its neighbours: the
+      // penetration field stays negative all around the cell, which no move within reach covers.
+      if (std::max(std::max(s, sl), std::max(std::max(sr, sd), su)) <= -reach) continue;
+      // The penetration's change across the cell: central differences where both neighbours
+      // were hit, one-sided where one was.
       auto across = [s](double a, double b) {
         if (a != kMiss && b != kMiss) return 0.5 * std::abs(b - a);
         if (a != kMiss) return std::abs(s - a);
