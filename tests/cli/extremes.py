@@ -13,8 +13,9 @@ quarter averaged. Reference: Bekker's sinkage with the run's own b* (`bekker_exa
 plausible within 15 % (friction, where switched on, carries a few per cent of the load).
 Bound: |F| <= 25 W + the force at the start (a wheel started in the soil first meets the
 soil's full resistance at that depth: Bekker's pressure over its buried arc). The press:
-the 0.15 m probe of probe-press-dry-sand.json pushed 2 cm, against the ideal curve
-pi r^2 (kc/r + kphi) z^n within 5 %. --long adds the slow corners (dt 1e-5 s over 4 s,
+the 0.15 m probe of probe-press-dry-sand.json pushed 2 cm (a prescribed motion) across grid, n,
+phi, c, dt and a start 1 cm under the surface: its force against the ideal curve
+pi r^2 (kc/r + kphi) z^n of the run's soil within 5 %, and never above it by more than 5 %. --long adds the slow corners (dt 1e-5 s over 4 s,
 1 mm grid)."""
 import csv
 import json
@@ -173,25 +174,45 @@ for name, change, extra in cases:
         print(f"FAIL {e}")
         failed += 1
 
-# The press: the probe pushed 2 cm at every grid of the range; force against the ideal curve.
-for d in (0.1, 0.01, 0.005, 0.0025):
-    name = f"press_{d}"
+# The press: the 0.15 m probe pushed 2 cm (prescribed motion), one parameter at a time; its force
+# against the ideal curve of the run's soil within 5 %, or a warning.
+def press_case(name, d=0.005, soil_change=None, dt_=0.01, start=0.0):
+    s = json.load(open(os.path.join(scenes, "probe-press-dry-sand.json")))
+    soil_ = {k: DRY[k] for k in ("name", "n", "kc", "kphi", "c", "phi", "K")}
+    soil_.update(soil_change or {})
+    s["soil"] = soil_
+    s["terrain"]["spacing"] = d
+    s["outputs"] = {"png": False, "vdb": False}
+    s["steps"] = int(round(0.2 / dt_))
+    s["dt"] = dt_
+    s["bodies"][0]["position"] = [0, 0, -start]  # started `start` under the surface
+    out, summary, warnings = run(name, s)
+    rows = list(csv.DictReader(open(os.path.join(out, "series.csv"))))
+    z = float(rows[-1]["sinkage_m"])
+    f = float(rows[-1]["fz_N"])
+    fmax = max(abs(float(r["fz_N"])) for r in rows)
+    r = 0.075
+    ideal = math.pi * r * r * (soil_["kc"] / r + soil_["kphi"]) * z ** soil_["n"]
+    err = f / ideal - 1.0
+    assert fmax <= 1.05 * ideal, f"{name}: force {fmax:.4g} N over the ideal {ideal:.4g} N at the deepest point"
+    assert abs(err) <= 0.05 or warnings, f"{name}: {f:.4g} N at {z:.4g} m against the ideal {ideal:.4g} N " \
+                                         f"({100 * err:+.1f} %) and no warning"
+    print(f"ok   {name}: {f:.4g} N at {1e3 * z:.1f} mm, {100 * err:+.2f} % of the ideal curve"
+          + ("" if abs(err) <= 0.05 else " (flagged: " + warnings[0][:80] + ")"))
+
+
+presses = [("press_grid_10cm", {"d": 0.1}), ("press_grid_1cm", {"d": 0.01}), ("press_grid_5mm", {}),
+           ("press_grid_2.5mm", {"d": 0.0025}),
+           ("press_n_0.2", {"soil_change": {"n": 0.2, "kphi": DRY["kphi"] * 0.01 ** 0.9}}),
+           ("press_n_2.0", {"soil_change": {"n": 2.0, "kphi": DRY["kphi"] * 0.01 ** -0.9}}),
+           ("press_phi_0", {"soil_change": {"phi": 0.0}}), ("press_phi_60", {"soil_change": {"phi": 60.0}}),
+           ("press_c_0", {"soil_change": {"c": 0.0}}), ("press_c_100kPa", {"soil_change": {"c": 100000.0}}),
+           ("press_dt_1e-4", {"dt_": 1e-4}), ("press_started_under_surface", {"start": 0.01})]
+if long_run:
+    presses += [("press_grid_1mm", {"d": 0.001}), ("press_dt_1e-5", {"dt_": 1e-5})]
+for name, kw in presses:
     try:
-        s = json.load(open(os.path.join(scenes, "probe-press-dry-sand.json")))
-        s["soil"] = {k: DRY[k] for k in ("name", "n", "kc", "kphi", "c", "phi", "K")}
-        s["terrain"]["spacing"] = d
-        s["outputs"] = {"png": False, "vdb": False}
-        out, summary, warnings = run(name, s)
-        rows = list(csv.DictReader(open(os.path.join(out, "series.csv"))))
-        z = max(float(r["sinkage_m"]) for r in rows if "sinkage_m" in r)
-        f = max(float(r["fz_N"]) for r in rows if "fz_N" in r)
-        r = 0.075
-        ideal = math.pi * r * r * (DRY["kc"] / r + DRY["kphi"]) * z ** DRY["n"]
-        err = f / ideal - 1.0
-        assert abs(err) <= 0.05 or warnings, f"{name}: {f:.4g} N at {z:.4g} m against the ideal {ideal:.4g} N " \
-                                             f"({100 * err:+.1f} %) and no warning"
-        print(f"ok   {name}: {f:.1f} N at {1e3 * z:.1f} mm, {100 * err:+.2f} % of the ideal curve"
-              + ("" if abs(err) <= 0.05 else " (flagged: " + warnings[0][:80] + ")"))
+        press_case(name, **kw)
     except (AssertionError, KeyError, ValueError) as e:
         print(f"FAIL {name}: {e}")
         failed += 1
