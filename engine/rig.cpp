@@ -114,6 +114,7 @@ void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, dou
     dz = next;
     r = residual(dz, dR);
   }
+  if (!std::isfinite(dz)) dz = dt * (mass * v + dt * (std::max(0.0, Fz) - W)) / (mass + dt * damping);  // never a NaN slide
   vz_[k] = dz / dt;
   if (sc.field.win.size() == 0) {
     // Nothing found under the wheel this step: it falls freely, but not through the surface

@@ -59,7 +59,8 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
       const double vz = in.velocity.z() + ox * ry - oy * rx;
       const double nx = f.normal[k].x(), ny = f.normal[k].y(), nz = std::max(std::abs(f.normal[k].z()), in.cosThetaMax);
       // The surface over the node moves by dt (v_z - v_h . grad zb), grad zb = -nu_h / nu_z.
-      s_[k] = f.h[k] - zb + in.dt * ((vx * nx + vy * ny) / nz - vz);
+      const double sk = f.h[k] - zb + in.dt * ((vx * nx + vy * ny) / nz - vz);
+      s_[k] = std::isfinite(sk) ? sk : kMiss;  // a non-finite height or normal: left out, not spread
     }
   }
   for (int lj = 0; lj < w.ny; ++lj)

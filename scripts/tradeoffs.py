@@ -47,6 +47,8 @@ ONE_AT_A_TIME = [
     ("lattice-8", "sub-cell sampled lattice, 8 samples", {"options": {"subcell_traced": False, "subcell_samples": 8}}),
     ("centrality-flip", "centrality: the other one (paper <-> uniform)", {"flip_centrality": True}),
     ("no-deposition", "deposition and erosion off", {"options": {"deposition": False, "erosion": False}}),
+    ("no-deposition-dt-1e-3", "deposition and erosion off, dt 1e-3 s",
+     {"options": {"deposition": False, "erosion": False}, "dt": 0.001}),
     ("no-erosion", "erosion off", {"options": {"erosion": False}}),
     ("erosion-cap-5", "erosion: at most 5 passes a step", {"options": {"erosion_max_iterations": 5}}),
 ]
@@ -246,9 +248,13 @@ def doc(rows, path, image):
               "converged, in d (the traced footprint at dt 1e-3 s: " + ", ".join(
                   f"{100 * by[('pull', f'traced-{g}mm-dt0.001')]['error']:+.0f} % at {g} mm"
                   for g in ("10", "5") if ('pull', f'traced-{g}mm-dt0.001') in by) + " against 2.5 mm) nor in dt:",
-              "the drawbar pull depends on dt through deposition and erosion, which act once per",
-              "step (the soil displaced in a step is heaped on the border and relaxed before the next step",
-              "presses it), and deposition carries about half the pull at this slip (`no-deposition`); the same",
+              "the drawbar pull depends on dt through deposition, which acts once per step (the soil displaced",
+              "in a step is heaped on the border before the next step presses it): at 5 mm, traced, it changes by "
+              + (f"{100 * (by[('pull', 'traced-5mm-dt0.001')]['value'] / by[('pull', 'baseline')]['value'] - 1):+.0f} % "
+                 f"from dt 1e-2 to 1e-3 s with deposition, by "
+                 f"{100 * (by[('pull', 'no-deposition-dt-1e-3')]['value'] / by[('pull', 'no-deposition')]['value'] - 1):+.0f} % "
+                 "without" if ('pull', 'no-deposition-dt-1e-3') in by else "") + ",",
+              "and deposition carries about half the pull at this slip (`no-deposition`); the same",
               "holds for the binary before the predicted-force slide (61e95cc: 20.65 N at dt 0.01 s, 14.36 N at",
               "1e-3 s, 5 mm). Measure the pull at the dt the application runs at.", ""]
     open(path, "w").write("\n".join(lines))
