@@ -72,34 +72,25 @@ void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, dou
   const double v = vz_[k];
   // The slide moves down by at most this over the step (no support, the whole load).
   const double reach = 1.01 * (std::max(0.0, -v) * dt + W / mass * dt * dt) + 1e-9;
-  if (sc.field.win.size() > 0) {
-    kernels::VerticalResponseInput in;
-    in.dt = dt;
-    in.velocity = Eigen::Vector3d(body.twist().linear.x(), body.twist().linear.y(), 0.0);  // dz is the slide's
-    in.omega = body.twist().angular;
-    in.reference = body.pose().position;
-    in.exponent = m_.soil.n;
-    const double b = std::max(c.bstar > 0.0 ? c.bstar : 0.5 * rig_.width, m_.soil.bMin);
-    in.modulus = std::max(0.0, m_.soil.kc / b + m_.soil.kphi);  // eq (4), gamma 1
-    resp.build(sc.field, sc.pressure, in, reach);
-  } else {
-    resp.build(sc.field, sc.pressure, {}, reach);  // empty
-  }
-  const double kPressure = resp.pressureStiffness();
-  const double damping = 2.0 * rig_.zeta * std::sqrt(kPressure * mass);
-  auto force = [&](double dz, double& slope) {
-    if (resp.empty()) return slope = 0.0, std::max(0.0, Fz);
-    const double f = Fz + resp.change(dz, &slope);
-    if (f <= 0.0) slope = 0.0;
-    return std::max(0.0, f);
-  };
+  kernels::VerticalResponseInput in;  // an empty window builds an empty response
+  in.dt = dt;
+  in.velocity = Eigen::Vector3d(body.twist().linear.x(), body.twist().linear.y(), 0.0);  // dz is the slide's
+  in.omega = body.twist().angular;
+  in.reference = body.pose().position;
+  in.exponent = m_.soil.n;
+  const double b = std::max(c.bstar > 0.0 ? c.bstar : 0.5 * rig_.width, m_.soil.bMin);
+  in.modulus = std::max(0.0, m_.soil.kc / b + m_.soil.kphi);  // eq (4), gamma 1
+  resp.build(sc.field, sc.pressure, in, reach);
+  const double damping = 2.0 * rig_.zeta * std::sqrt(resp.pressureStiffness() * mass);
   const double a = mass / (dt * dt) + damping / dt;  // R = a dz - m v / dt + W - F(dz)
+  // R and its slope at dz, with F(dz) = max(0, F_z + the predicted change).
   auto residual = [&](double dz, double& dR) {
     double slope = 0.0;
-    const double r = a * dz - mass * v / dt + W - force(dz, slope);
-    dR = a - slope;
-    return r;
+    const double f = Fz + (resp.empty() ? 0.0 : resp.change(dz, &slope));
+    dR = a - (f > 0.0 ? slope : 0.0);
+    return a * dz - mass * v / dt + W - std::max(0.0, f);
   };
+  // At dz = 0 the change is 0 and its slope minus the stiffness: no evaluation needed.
   double dz = 0.0;
   double r = -mass * v / dt + W - std::max(0.0, Fz);
   double dR = a + (Fz > 0.0 ? resp.stiffness() : 0.0);

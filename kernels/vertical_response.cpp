@@ -23,7 +23,7 @@ double VerticalResponse::pressure(const Node& q, double dz) const {
   const double zeta = q.zeta - dz;
   if (!(zeta > 0.0)) return 0.0;
   if (q.p0 > 0.0) return q.p0 * powOnePlus(-dz / q.zeta, n_);
-  return q.c * std::pow(zeta, n_);  // eq (4) with gamma 1
+  return modulus_ * std::pow(zeta, n_);  // eq (4) with gamma 1
 }
 
 void VerticalResponse::build(const FootprintField& f, const std::vector<double>& pressure,
@@ -38,6 +38,7 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
   const std::size_t n = w.size();
   cell_ = w.d * w.d;
   n_ = in.exponent;
+  modulus_ = in.modulus;
   if (n == 0) return;
   constexpr double kMiss = -std::numeric_limits<double>::infinity();
   s_.resize(n);
@@ -87,7 +88,6 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
       q.s = s;
       q.w = width;
       q.zeta = f.h0[k] - f.h[k] + s;  // h0 - (the surface's next height)
-      q.c = in.modulus;
       q.p0 = 0.0;
       const double frac = ramp(q.s, q.w, 0.0);
       // p0 is wanted where the cell is covered at dz = 0 (for the change from there and the

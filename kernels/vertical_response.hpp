@@ -50,15 +50,13 @@ class VerticalResponse {
   double pressureStiffness() const { return pressureStiffness0_; }
   // No node the body can press within reach: the force stays 0 whatever dz.
   bool empty() const { return nodes_.empty() && covered_.empty(); }
-  std::size_t size() const { return nodes_.size() + covered_.size(); }
 
  private:
   struct Node {
     double s;      // penetration at dz = 0 [m]
     double w;      // its change across the cell: the ramp of the covered fraction [m]
     double zeta;   // sinkage below the undisturbed level at dz = 0 [m]
-    double p0;     // pressure at dz = 0 [Pa] (0 where zeta <= 0)
-    double c;      // pressure per sinkage^n for zeta <= 0 [N/m^(n+2)]
+    double p0;     // pressure at dz = 0 [Pa] (0: from the modulus at the dz asked about)
   };
   double pressure(const Node& q, double dz) const;  // at next sinkage zeta - dz [Pa]
   // nodes_: those whose cell may be partly covered; covered_: those wholly covered at dz = 0
@@ -69,7 +67,7 @@ class VerticalResponse {
   double moment_[3] = {0.0, 0.0, 0.0};
   double coveredDown_ = 0.0, zetaMin_ = 0.0;
   std::vector<double> s_;  // per window node: s, or -inf where the ray missed
-  double cell_ = 0.0, n_ = 1.0;
+  double cell_ = 0.0, n_ = 1.0, modulus_ = 0.0;
   double stiffness0_ = 0.0, pressureStiffness0_ = 0.0;
 };
 

@@ -24,34 +24,25 @@ import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENE = os.path.join(ROOT, "datasets", "scenes", "wheel-sinkage-dry-sand.json")
+from scm_runs import ROOT, SCENES, load_scene, run_scene
+
+SCENE = os.path.join(SCENES, "wheel-sinkage-dry-sand.json")
 
 
-def scene_copy(d, dt, duration, folder):
-    s = json.load(open(SCENE))
-    s["soil"] = os.path.normpath(os.path.join(os.path.dirname(SCENE), s["soil"]))
+def scene_copy(d, dt, duration):
+    s = load_scene("wheel-sinkage-dry-sand")
     s["terrain"]["spacing"] = d
     s["dt"] = dt
     s["duration"] = duration
     s["rig"]["steady_from"] = 0.75 * duration
-    s["outputs"] = {"png": False, "vdb": False, "series_every": max(1, round(0.01 / dt))}
-    path = os.path.join(folder, f"d{d}-dt{dt}.json")
-    json.dump(s, open(path, "w"))
-    return path
+    s["outputs"]["series_every"] = max(1, round(0.01 / dt))
+    return s
 
 
 def run(scm, d, dt, duration, folder):
-    scene = scene_copy(d, dt, duration, folder)
-    out = os.path.join(folder, f"out-d{d}-dt{dt}")
-    p = subprocess.run([scm, "run", scene, "--out", out, "--threads", "1", "--no-plot"],
-                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        sys.exit(f"convergence: {scene}: scm exited {p.returncode}: {p.stderr}")
-    s = json.load(open(os.path.join(out, "summary.json")))
+    s, _, warnings = run_scene(scm, scene_copy(d, dt, duration), folder, f"d{d}-dt{dt}", "convergence")
     case = s["sweep"][0]
     return {
         "d_m": d, "dt_s": dt,
@@ -63,7 +54,7 @@ def run(scm, d, dt, duration, folder):
         "vertical_force_min_N": case["vertical_force_min"], "vertical_force_max_N": case["vertical_force_max"],
         "sinkage_trend_m_per_s": case["sinkage_trend"],
         "us_per_step": 1e6 * s["timing"]["wall_seconds"] / max(1, s["timing"]["steps"]),
-        "warnings": [line for line in p.stderr.splitlines() if line.startswith("scm: warning:")],
+        "warnings": warnings,
     }
 
 

@@ -32,12 +32,9 @@ import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENES = os.path.join(ROOT, "datasets", "scenes")
-SOILS = os.path.join(ROOT, "datasets", "soils")
+from scm_runs import ROOT, load_scene, run_scene
 
 # name, what it changes (applied to a scene's "options", top level and terrain), per case
 ONE_AT_A_TIME = [
@@ -68,14 +65,6 @@ REFERENCE_PULL = {"spacing": 0.0025, "dt": 0.001}
 SAME_AS_REFERENCE = ("pull", "traced-2.5mm-dt0.001")  # the matrix's run of the pull's reference setting
 
 
-def load_scene(name):
-    path = os.path.join(SCENES, name + ".json")
-    s = json.load(open(path))
-    s["soil"] = os.path.normpath(os.path.join(os.path.dirname(path), s["soil"]))
-    s["outputs"] = {"png": False, "vdb": False}
-    return s
-
-
 def case_scene(case, change):
     if case == "bevameter":
         s = load_scene("probe-press-dry-sand")
@@ -103,21 +92,14 @@ def case_scene(case, change):
 
 def run(scm, case, name, change, folder):
     s = case_scene(case, change)
-    path = os.path.join(folder, f"{case}-{name}.json")
-    json.dump(s, open(path, "w"))
-    out = os.path.join(folder, f"out-{case}-{name}")
-    p = subprocess.run([scm, "run", path, "--out", out, "--threads", "1", "--no-plot"],
-                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        sys.exit(f"tradeoffs: {path}: scm exited {p.returncode}: {p.stderr}")
-    summary = json.load(open(os.path.join(out, "summary.json")))
+    summary, out, warnings = run_scene(scm, s, folder, f"{case}-{name}", "tradeoffs")
     t = summary["timing"]
     # The stages' time per step: the step's cost without the run's set-up (scene, mesh, terrain),
     # which a 20-step press would otherwise be dominated by.
     # Compared across dt, what counts is the cost per simulated second (1 / the real-time factor).
     row = {"case": case, "setting": name, "us_per_step": 1e6 * sum(t["stages"].values()) / max(1, t["steps"]),
            "cost": 1e3 * sum(t["stages"].values()) / max(1e-12, t["simulated_seconds"]),
-           "warnings": [l for l in p.stderr.splitlines() if l.startswith("scm: warning:")]}
+           "warnings": warnings}
     if case == "bevameter":
         rows = list(csv.DictReader(open(os.path.join(out, "series.csv"))))
         last = rows[-1]

@@ -50,4 +50,19 @@ inline Model dlrATerrain(double d, double lx, double ly) {
   return m;
 }
 
+// The slowly rolling wheel of the rig's Bekker checks (spec §8): dry sand on a 1.2 x 0.4 m
+// terrain of spacing d [m] (x from -0.3 m), displacement only (no deposition or erosion), and
+// with bekkerAssumptions uniform centrality, no friction and no bulldozing.
+inline Model bekkerWheelTerrain(double d, bool bekkerAssumptions = true) {
+  Model m = drySandTerrain(d, std::int64_t(1.2 / d) + 1, std::int64_t(0.4 / d) + 1, -0.3, -0.2);
+  if (bekkerAssumptions) {
+    m.options.centrality = kernels::Centrality::Uniform;
+    m.options.contact.friction = false;
+    m.options.contact.bulldozing = false;
+  }
+  m.options.soil.deposition = false;
+  m.options.soil.erosion = false;
+  return m;
+}
+
 }  // namespace scm::testing

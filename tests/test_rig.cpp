@@ -63,14 +63,7 @@ struct Roll {
 
 Settled roll(const Roll& o) {
   const double d = o.d;
-  scm::Model m = scm::testing::drySandTerrain(d, std::int64_t(1.2 / d) + 1, std::int64_t(0.4 / d) + 1, -0.3, -0.2);
-  if (o.bekkerAssumptions) {
-    m.options.centrality = scm::kernels::Centrality::Uniform;
-    m.options.contact.friction = false;
-    m.options.contact.bulldozing = false;
-  }
-  m.options.soil.deposition = false;
-  m.options.soil.erosion = false;
+  const scm::Model m = scm::testing::bekkerWheelTerrain(d, o.bekkerAssumptions);
   scm::World w;
   w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
   scm::RigSpec rig;

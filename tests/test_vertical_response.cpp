@@ -21,12 +21,7 @@ struct Case {
 // footprint and forces there, and returns the largest gap between the predicted and the
 // found vertical force [N] over dz.
 double worstGap(const Case& c, double seconds, const std::vector<double>& moves, double* stiffness) {
-  scm::Model m = scm::testing::drySandTerrain(c.d, std::int64_t(1.2 / c.d) + 1, std::int64_t(0.4 / c.d) + 1, -0.3, -0.2);
-  m.options.centrality = scm::kernels::Centrality::Uniform;
-  m.options.contact.friction = false;
-  m.options.contact.bulldozing = false;
-  m.options.soil.deposition = false;
-  m.options.soil.erosion = false;
+  const scm::Model m = scm::testing::bekkerWheelTerrain(c.d);
   scm::World w;
   w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
   scm::RigSpec rig;
