@@ -117,6 +117,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     std::vector<nlohmann::json> terrains(scene.slips.size());
     std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
     std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
+    scm::ErosionState::Totals erosion;  // over the cases
     auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
       char tag[32];
       std::snprintf(tag, sizeof tag, "slip%.3f", slip);
@@ -132,6 +133,9 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
         raysCast += b.nodeRaysCast;
         raysOutside += b.nodeRaysOutside;
       }
+      const scm::ErosionState::Totals& e = world.erosion.totals;
+      erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
+      erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
       runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
       t["touched_nodes"] = world.soil.touchedNodes();
       t["bytes"] = world.soil.memoryBytes();
@@ -184,6 +188,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     summary["footprint"] = {{"subcell_footprints", subcellSteps}, {"sampled_fallbacks", subcellFallbacks},
                             {"node_rays_walked", raysWalked}, {"node_rays_cast", raysCast},
                             {"node_rays_outside", raysOutside}};
+    summary["erosion"] = scm::io::erosionSummary(erosion);
     summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
     // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
     double bstar = 0.0;
@@ -261,6 +266,7 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
     timing.simulatedSeconds = world.time;
     timing.stages = world.timing;
     summary["snapshots"] = snapshots;
+    summary["erosion"] = scm::io::erosionSummary(world.erosion.totals);
     for (const auto& b : summary["bodies"])
       std::printf("%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
                   b["name"].get<std::string>().c_str(), b["max_sinkage"].get<double>(),

@@ -305,6 +305,11 @@ void erodeSoil(const Model& m, World& w) {
   e.tiles = rep.tiles;
   e.tileSweeps = rep.tileSweeps;
   e.nodeVisits = rep.nodeVisits;
+  ++e.totals.steps;
+  e.totals.passes += std::uint64_t(rep.iterations);
+  e.totals.tileSweeps += rep.tileSweeps;
+  e.totals.nodeVisits += rep.nodeVisits;
+  e.totals.capped += rep.iterations >= opt.maxIterations ? 1 : 0;
   e.movedVolume = double(rep.movedUnits) * HeightField::kUnit * m.grid.spacing * m.grid.spacing;
   w.erodedMovedTotal += e.movedVolume;
   w.erodedNetUnits += e.netUnits;

@@ -95,6 +95,14 @@ struct ErosionState {
   std::size_t tiles = 0;       // tiles loaded this step
   std::size_t tileSweeps = 0;  // tiles taking part this step, summed over its passes
   std::size_t nodeVisits = 0;  // nodes looked at this step, summed over its passes
+  // The same summed over the run, for the summary (passes per step, where its time goes).
+  struct Totals {
+    std::uint64_t steps = 0;       // steps that ran erosion
+    std::uint64_t passes = 0;      // passes (the largest group's each step)
+    std::uint64_t tileSweeps = 0;  // tiles taking part, summed over passes
+    std::uint64_t nodeVisits = 0;  // nodes looked at, summed over passes
+    std::uint64_t capped = 0;      // steps that stopped at the pass cap
+  } totals;
 };
 
 // Multi-pass bookkeeping: which body last lowered each node, the soil added (deposited or

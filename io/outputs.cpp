@@ -289,6 +289,15 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
   return out;
 }
 
+nlohmann::json erosionSummary(const ErosionState::Totals& t) {
+  const double n = t.steps > 0 ? double(t.steps) : 1.0;
+  return {{"steps", t.steps},
+          {"passes_per_step", double(t.passes) / n},
+          {"tile_sweeps_per_step", double(t.tileSweeps) / n},
+          {"node_visits_per_step", double(t.nodeVisits) / n},
+          {"capped_steps", t.capped}};
+}
+
 nlohmann::json timingSummary(const RunTiming& t) {
   const StageTimes& s = t.stages;
   return {{"steps", t.steps},

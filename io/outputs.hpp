@@ -39,6 +39,9 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
 // summary.json's "timing": steps, wall and simulated seconds, real-time factor and the
 // seconds per stage (engine/timing.hpp).
 nlohmann::json timingSummary(const RunTiming& t);
+// What erosion did over a run: "steps" it ran, "passes_per_step", "tile_sweeps_per_step",
+// "node_visits_per_step" (means), "capped_steps" (stopped at the pass cap).
+nlohmann::json erosionSummary(const ErosionState::Totals& t);
 
 std::string writeSummary(const std::string& dir, const nlohmann::json& summary);
 
