@@ -1,6 +1,7 @@
 // scm: run a scene and write its results.
 //   scm run SCENE.json --out DIR [--threads N] [--no-plot]
-// Exit status 0 on success; on bad input one line "scm: error: ..." and status 2.
+// Exit status 0 on success; on any error (bad input, the command line, a failure mid-run) one
+// line "scm: error: ..." on standard error and status 2.
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
@@ -308,16 +309,30 @@ int main(int argc, char** argv) {
   runCmd->add_flag("--no-plot", noPlot, "do not draw plots");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::Success& e) {  // --help (CallForHelp is one)
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line and status 2, as for every other refused input.
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::fprintf(stderr, "scm: error: command line: %s (see scm run --help)\n", what.c_str());
+    return 2;
   }
   try {
     return run(scene, out, threads, !noPlot);
+  } catch (const scm::RunError& e) {  // mid-run: the message names the body and the time
+    std::fprintf(stderr, "scm: error: %s: %s\n", scene.c_str(), e.what());
+    return 2;
   } catch (const scm::InputError& e) {
     std::fprintf(stderr, "scm: error: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "scm: error: out of memory (the scene needs more than this machine has)\n");
+    return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "scm: error: %s\n", e.what());
-    return 1;
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::fprintf(stderr, "scm: error: %s\n", what.c_str());
+    return 2;
   }
 }

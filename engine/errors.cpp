@@ -14,6 +14,10 @@ void throwInput(const std::string& where, const std::string& field, const std::s
   throw InputError(msg);
 }
 
+void throwRun(const std::string& body, double time, const std::string& why) {
+  throw RunError("body '" + body + "' at t = " + formatValue(time) + " s: " + why);
+}
+
 std::string formatValue(double v) {
   if (std::isnan(v)) return "NaN";
   std::ostringstream s;

@@ -1,5 +1,7 @@
 #include "engine/height_field.hpp"
 
+#include "engine/errors.hpp"
+
 #include <openvdb/openvdb.h>
 #include <openvdb/tree/ValueAccessor.h>
 
@@ -163,7 +165,7 @@ void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, s
 std::int32_t HeightField::toUnits(double metres) {
   const double u = std::round(metres / kUnit);
   if (!(std::abs(u) < double(std::numeric_limits<std::int32_t>::max())))
-    throw std::range_error("height offset " + std::to_string(metres) + " m is outside the +-21 m fixed-point range");
+    throw std::range_error("height offset " + formatValue(metres) + " m is outside the +-21 m fixed-point range");
   return std::int32_t(u);
 }
 

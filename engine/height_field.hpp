@@ -11,6 +11,7 @@ namespace scm {
 class HeightField {
  public:
   static constexpr double kUnit = 1e-8;  // one fixed-point step [m] (10 nm): range +-21 m
+  static constexpr double kRange = 21.0;  // offsets within +-kRange [m] fit (2^31 units is 21.47 m)
 
   HeightField();
   ~HeightField();

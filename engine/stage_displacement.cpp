@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include "engine/errors.hpp"
 #include "engine/step.hpp"
 
 namespace scm {
@@ -25,7 +26,13 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
   std::int64_t removedTotal = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!s.field.inside[k]) continue;
-    const std::int64_t target = HeightField::toUnits(s.field.zb[k] - s.field.h0[k]);
+    const double below = s.field.zb[k] - s.field.h0[k];  // the body's depth under the base [m]
+    if (!(std::abs(below) < HeightField::kRange))
+      throwRun(w.bodies[b].name(), w.time,
+               "would press the soil at (" + formatValue(win.x(int(k % std::size_t(win.nx)))) + ", " +
+                   formatValue(win.y(int(k / std::size_t(win.nx)))) + ") m to " + formatValue(below) +
+                   " m from its base height, outside the height field's +-21 m range");
+    const std::int64_t target = HeightField::toUnits(below);
     if (target >= s.units[k]) continue;
     s.lowered[k] = 1;
     s.removed[k] = s.units[k] - target;

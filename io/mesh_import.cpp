@@ -77,7 +77,9 @@ scm::TriangleMesh importMesh(const std::string& path, const MeshImportOptions& o
   // coordinates and colours lets JoinIdenticalVertices merge vertices that share a position.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                                           aiComponent_TEXCOORDS | aiComponent_COLORS);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+  // ValidateDataStructure runs before the other steps: a face index past the vertices (an
+  // ASCII PLY's -1 or 65536) would otherwise be followed by JoinIdenticalVertices out of bounds.
+  const unsigned flags = aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                          aiProcess_PreTransformVertices | aiProcess_RemoveComponent;
   const aiScene* scene = nullptr;
   try {

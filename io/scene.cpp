@@ -191,7 +191,7 @@ Trajectory readMotion(const JsonNode& n, BodySpec& body) {
   }
   if (!n.has("keys") || !n.j.at("keys").is_array() || n.j.at("keys").empty())
     throwInput(n.file, n.field("keys"), "", "keyframes need a non-empty list of keys");
-  const JsonNode list{n.j.at("keys"), n.file, n.field("keys")};
+  const JsonNode list = n.at(n.j.at("keys"), n.field("keys"));
   std::vector<Keyframe> keys;
   for (std::size_t i = 0; i < n.j.at("keys").size(); ++i) {
     const JsonNode k = list.element(i);
@@ -234,10 +234,9 @@ void readRig(const JsonNode& n, SceneSpec& s) {
     if (!list.is_array() || list.empty())
       throwInput(n.file, n.field("wheels"), "", "must be a non-empty list of [x, y] axle offsets");
     r.wheelOffsets.clear();
-    const JsonNode wheels{list, n.file, n.field("wheels")};
     for (std::size_t i = 0; i < list.size(); ++i) {
       const nlohmann::json holder{{"xy", list[i]}};  // JsonNode keeps a reference: name it
-      const JsonNode e{holder, n.file, wheels.path + "[" + std::to_string(i) + "]"};
+      const JsonNode e{holder, n.file, n.field("wheels") + "[" + std::to_string(i) + "]"};
       const auto xy = e.numbers("xy", 2, 2);
       r.wheelOffsets.emplace_back(xy[0], xy[1]);
     }
@@ -296,8 +295,10 @@ ModelOptions readOptions(const JsonNode& o) {
 
 SceneSpec readScene(const std::string& path) {
   const nlohmann::json j = readJsonFile(path);
-  const JsonNode root{j, path, ""};
+  KeyLog log;  // strict: a key no reader asked about is refused at the end
+  const JsonNode root{j, path, "", &log};
   if (!j.is_object()) throwInput(path, "scene", "", "a scene must be a JSON object");
+  root.notes({"description", "comment"});
   SceneSpec s;
   s.file = path;
   s.name = root.string("name", fs::path(path).stem().string());
@@ -316,6 +317,7 @@ SceneSpec readScene(const std::string& path) {
 
   if (s.scenario == Scenario::Bevameter) {
     readBevameter(root.child("bevameter"), s.bevameter);
+    log.refuseUnknown(j, path);
     return s;
   }
   readTerrain(root.child("terrain"), s.model);
@@ -343,7 +345,7 @@ SceneSpec readScene(const std::string& path) {
   }
   if (!root.has("bodies") || !j.at("bodies").is_array() || j.at("bodies").empty())
     throwInput(path, "bodies", "", "a press scene needs a non-empty list of bodies");
-  const JsonNode list{j.at("bodies"), path, "bodies"};
+  const JsonNode list = root.at(j.at("bodies"), "bodies");
   for (std::size_t i = 0; i < j.at("bodies").size(); ++i) {
     const JsonNode b = list.element(i);
     if (!b.j.is_object()) throwInput(path, b.path, "", "a body must be a JSON object");
@@ -374,6 +376,7 @@ SceneSpec readScene(const std::string& path) {
     if (s.bodies.size() != 1) throwInput(path, "bodies", std::to_string(s.bodies.size()), "a wheel rig carries exactly one body");
     readRig(root.child("rig"), s);
   }
+  log.refuseUnknown(j, path);
   return s;
 }
 

@@ -2,12 +2,15 @@
 
 #include <numbers>
 
+#include "engine/errors.hpp"
+
 namespace scm::io {
 
 SoilRecord readSoil(const JsonNode& node) {
   constexpr double rad = std::numbers::pi / 180.0;
   SoilRecord r;
   Soil& s = r.soil;
+  node.notes({"units", "description", "comment"});
   s.name = node.string("name", "");
   s.n = node.number("n");
   s.kc = node.number("kc");
@@ -25,7 +28,11 @@ SoilRecord readSoil(const JsonNode& node) {
 
 SoilRecord readSoilFile(const std::string& path) {
   const nlohmann::json j = readJsonFile(path);
-  return readSoil(JsonNode{j, path, ""});
+  if (!j.is_object()) throwInput(path, "soil", "", "a soil file must be a JSON object");
+  KeyLog log;
+  SoilRecord r = readSoil(JsonNode{j, path, "", &log});
+  log.refuseUnknown(j, path);
+  return r;
 }
 
 }  // namespace scm::io
