@@ -1,4 +1,4 @@
-add_executable(scm_cli scm.cpp progress.cpp references.cpp trust.cpp)
+add_executable(scm_cli scm.cpp progress.cpp references.cpp trust.cpp work_estimate.cpp)
 set_target_properties(scm_cli PROPERTIES OUTPUT_NAME scm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(scm_cli PRIVATE scm CLI11::CLI11)
 target_compile_definitions(scm_cli PRIVATE

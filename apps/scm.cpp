@@ -19,11 +19,13 @@
 #include "apps/progress.hpp"
 #include "apps/references.hpp"
 #include "apps/trust.hpp"
+#include "apps/work_estimate.hpp"
 #include "engine/slip_sweep.hpp"
 #include "engine/bevameter.hpp"
 #include "engine/errors.hpp"
 #include "engine/press.hpp"
 #include "engine/timing.hpp"
+#include "io/output_folder.hpp"
 #include "io/outputs.hpp"
 #include "io/rig_series_writer.hpp"
 #include "io/scene.hpp"
@@ -68,13 +70,18 @@ void printTiming(const scm::RunTiming& t) {
               100 * s.deposition / total, 100 * s.erosion / total, 100 * s.output / total, s.total());
 }
 
-int run(const std::string& scenePath, const std::string& out, int threads, bool plot) {
+int run(const std::string& scenePath, const std::string& outArg, int threads, bool plot, bool force) {
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   const auto t0 = std::chrono::steady_clock::now();
-  const scm::io::SceneSpec scene = scm::io::readScene(scenePath);
+  const scm::io::SceneSpec scene = scm::io::readScene(scenePath, force);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "scm: warning: %s\n", w.c_str());
-  scm::io::ensureDirectory(out);
+  // Bounds up front: what cannot fit is refused, what only runs long needs --force.
+  const std::string slow = scm::app::checkWork(scene, scm::app::estimateWork(scene), force);
+  if (!slow.empty()) std::fprintf(stderr, "scm: warning: %s\n", slow.c_str());
+  // Written whole or not at all: into a fresh folder that replaces --out when the run ends.
+  scm::io::OutputFolder folder(outArg);
+  const std::string& out = folder.path();
 
   // Wall time from here (the scene read) to the summary; stage times from the worlds.
   scm::RunTiming timing;
@@ -289,8 +296,9 @@ int run(const std::string& scenePath, const std::string& out, int threads, bool 
   summary["timing"] = scm::io::timingSummary(timing);
   summary["memory"] = {{"peak_rss_bytes", peakRssBytes()}, {"run_peak_rss_bytes", runPeak ? runPeak : peakRssBytes()}};
   printTiming(timing);
-  const std::string path = scm::io::writeSummary(out, summary);
-  std::printf("outputs in %s (summary: %s)\n", out.c_str(), path.c_str());
+  scm::io::writeSummary(out, summary);
+  folder.commit();
+  std::printf("outputs in %s (summary: %s)\n", outArg.c_str(), (fs::path(outArg) / "summary.json").string().c_str());
   return 0;
 }
 
@@ -307,6 +315,8 @@ int main(int argc, char** argv) {
   runCmd->add_option("--out", out, "output folder")->required();
   runCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   runCmd->add_flag("--no-plot", noPlot, "do not draw plots");
+  bool force = false;
+  runCmd->add_flag("--force", force, "run a scene whose estimated time exceeds 4 hours, or read a mesh file above 200 MB");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help (CallForHelp is one)
@@ -319,7 +329,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run(scene, out, threads, !noPlot);
+    return run(scene, out, threads, !noPlot, force);
   } catch (const scm::RunError& e) {  // mid-run: the message names the body and the time
     std::fprintf(stderr, "scm: error: %s: %s\n", scene.c_str(), e.what());
     return 2;

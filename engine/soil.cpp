@@ -33,6 +33,23 @@ void validateSoil(const Soil& s, const std::string& where, const std::string& pr
     throwInput(where, pre + "repose", formatValue(s.repose * deg), "angle of repose must be in [0, 90) degrees");
   if (!(s.bMin > 0.0)) throwInput(where, pre + "b_min", formatValue(s.bMin), "smallest plate size must be > 0 m");
   if (!(s.shearK > 0.0)) throwInput(where, pre + "K", formatValue(s.shearK), "shear modulus must be > 0 m");
+  // Physical ranges beyond the signs. b* is never below b_min (spec §4), and the modulus
+  // kc / b + kphi is monotone in b, so it is positive for every reachable b* when it is at b_min.
+  if (s.bMin > 1.0) throwInput(where, pre + "b_min", formatValue(s.bMin), "smallest plate size must be <= 1 m");
+  const double modulus = s.kc / s.bMin + s.kphi;  // eq (4) with gamma 1 [N/m^(n+2)]
+  if (!(modulus > 0.0))
+    throwInput(where, pre + "kc", formatValue(s.kc),
+               "the pressure modulus kc / b + kphi is " + formatValue(modulus) + " <= 0 at the smallest plate size b_min = " +
+                   formatValue(s.bMin) + " m: no pressure for plates narrower than " + formatValue(-s.kc / s.kphi) + " m");
+  // The pressure at 0.1 m sinkage beyond 1 GPa (the strength of rock) is no soil.
+  const double p = modulus * std::pow(0.1, s.n);  // [Pa]
+  if (!(p <= 1e9)) {
+    const bool kcRules = std::abs(s.kc / s.bMin) > s.kphi;
+    throwInput(where, pre + (kcRules ? "kc" : "kphi"), formatValue(kcRules ? s.kc : s.kphi),
+               "gives " + formatValue(p) + " Pa at 0.1 m sinkage (with b = b_min), beyond 1 GPa: not a soil");
+  }
+  if (!(s.c <= 1e7)) throwInput(where, pre + "c", formatValue(s.c), "cohesion must be <= 1e7 Pa (10 MPa: soft rock)");
+  if (!(s.shearK <= 1.0)) throwInput(where, pre + "K", formatValue(s.shearK), "shear modulus must be <= 1 m");
 }
 
 }  // namespace scm

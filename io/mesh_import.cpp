@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "engine/errors.hpp"
+#include "io/ply_check.hpp"
 
 namespace scm::io {
 
@@ -71,6 +72,8 @@ scm::TriangleMesh importMesh(const std::string& path, const MeshImportOptions& o
   if (ext != ".obj" && ext != ".stl" && ext != ".ply" && ext != ".gltf" && ext != ".glb")
     throwInput(path, "mesh", path,
                "unsupported mesh format '" + ext + "' (expected .obj, .stl, .ply, .gltf or .glb)");
+
+  if (ext == ".ply") checkAsciiPly(path);
 
   Assimp::Importer importer;
   // Only positions matter for contact; dropping normals (STL has one per face), texture

@@ -1,6 +1,7 @@
 #include "io/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -43,22 +44,50 @@ TriangleMesh generated(const JsonNode& n, F make) {
   }
 }
 
-TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string>& warnings) {
+// A generated mesh of more triangles than this is refused before it is made: 2e7 triangles
+// take ~4 GB with Embree's BVH, and a contact body needs far fewer (a 0.3 m probe meshed every
+// 2.5 mm has ~60 000).
+constexpr double kMaxGeneratedTriangles = 2e7;
+
+std::string roughly(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+// note: what the count follows, when not the field itself ("meshed every 1e-09 m, the terrain spacing").
+void checkTriangles(const JsonNode& n, const std::string& field, double triangles, const std::string& note = "") {
+  if (!(triangles <= kMaxGeneratedTriangles))
+    throwInput(n.file, n.field(field), formatValue(n.number(field)),
+               "the mesh would have ~" + roughly(triangles) + " triangles" + note + ", more than 2e7 (~" +
+                   roughly(triangles * 200e-9) + " GB): use a coarser mesh");
+}
+
+TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string>& warnings, bool force) {
   const std::string type = n.choice("type", {"probe", "plate", "wheel", "grouser_wheel", "file"}, "");
   TriangleMesh mesh;
   if (type == "probe") {
     const double dia = n.positive("diameter");
-    mesh = generated(n, [&] {
-      return makeProbe(dia, n.positive("height", 0.05), n.integer("rim_segments", 256, 3, 1 << 20),
-                       n.positive("spacing", spacing));
-    });
+    const int rim = n.integer("rim_segments", 256, 3, 1 << 20);
+    const double sp = n.positive("spacing", spacing);
+    checkTriangles(n, n.has("spacing") ? "spacing" : "diameter", 4.0 * rim + 4.0 * std::pow(dia / sp + 2.0, 2),
+                   n.has("spacing") ? "" : " (meshed every " + formatValue(sp) + " m, the terrain spacing)");
+    mesh = generated(n, [&] { return makeProbe(dia, n.positive("height", 0.05), rim, sp); });
   } else if (type == "plate") {
     const auto size = n.numbers("size", 2, 2);
-    mesh = generated(n, [&] { return makePlate(size[0], size[1], n.positive("height", 0.05), n.positive("spacing", spacing)); });
+    const double sp = n.positive("spacing", spacing);
+    if (!(size[0] > 0 && size[1] > 0))
+      throwInput(n.file, n.field("size"), formatValue(std::min(size[0], size[1])), "plate sides must be > 0 m");
+    if (!((size[0] / sp + 2.0) * (size[1] / sp + 2.0) * 4.0 <= kMaxGeneratedTriangles))
+      throwInput(n.file, n.field("size"), formatValue(std::max(size[0], size[1])),
+                 "the plate meshed every " + formatValue(sp) + " m would have more than 2e7 triangles: use a coarser mesh");
+    mesh = generated(n, [&] { return makePlate(size[0], size[1], n.positive("height", 0.05), sp); });
   } else if (type == "wheel" || type == "grouser_wheel") {
     const double r = n.positive("radius"), b = n.positive("width");
     const int segs = n.integer("segments", 360, 3, 1 << 20);
-    const int wsegs = n.integer("width_segments", std::max(1, int(std::ceil(b / spacing))), 1, 1 << 16);
+    const int wsegs = n.integer("width_segments", std::max(1, int(std::min(std::ceil(b / spacing), 1e9))), 1, 1 << 16);
+    const double grousers = type == "grouser_wheel" ? n.integer("grousers", 1, 1 << 12) : 0;
+    checkTriangles(n, "segments", 2.0 * segs * (wsegs + 2.0) + 24.0 * grousers * (wsegs + 1.0));
     if (type == "wheel")
       mesh = generated(n, [&] { return makeWheel(r, b, segs, wsegs); });
     else
@@ -76,7 +105,17 @@ TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string
     MeshImportOptions opt;
     opt.scale = n.positive("scale", 1.0);
     opt.up = parseUpAxis(n.string("up_axis", "z"), n.file);
-    return importMesh(resolve(n.file, n.string("path")), opt);
+    const std::string file = n.string("path");
+    if (file.empty()) throwInput(n.file, n.field("path"), "\"\"", "names no mesh file");
+    // assimp reads ~1e5-1e6 triangles a second and merges vertices on top: a file above
+    // 200 MB (a 4e6-triangle binary STL) is a long import for a contact body.
+    std::error_code ec;
+    const auto bytes = fs::file_size(resolve(n.file, file), ec);
+    if (!ec && bytes > 200u * 1000u * 1000u && !force)
+      throwInput(n.file, n.field("path"), file,
+                 "the mesh file is " + std::to_string(bytes / 1000000u) +
+                     " MB: a long import for a contact body (decimate it), or pass --force to read it anyway");
+    return importMesh(resolve(n.file, file), opt);
   }
   validateMesh(mesh, n.file + " (" + n.path + ")");
   return mesh;
@@ -129,6 +168,10 @@ void readTerrain(const JsonNode& t, Model& m) {
     o.x0 = org[0];
     o.y0 = org[1];
     const auto zr = b.numbers("z_range", 2, 2);
+    for (int k = 0; k < 2; ++k)
+      if (!(std::abs(zr[std::size_t(k)]) <= 1e5))
+        throwInput(b.file, b.field("z_range") + "[" + std::to_string(k) + "]", formatValue(zr[std::size_t(k)]),
+                   "base heights must be within +-1e5 m");
     o.zmin = zr[0];
     o.zmax = zr[1];
     m.base = BaseSurface::dem(readPng16(resolve(b.file, b.string("file")), o));
@@ -255,6 +298,10 @@ void readRig(const JsonNode& n, SceneSpec& s) {
     if (!(s.slips[i] >= -1.0 && s.slips[i] < 1.0))
       throwInput(n.file, n.field("slips") + "[" + std::to_string(i) + "]", formatValue(s.slips[i]), "slip must be in [-1, 1)");
   s.rigSteadyFrom = n.number("steady_from", 0.75 * s.dt * s.steps);
+  const double end = s.dt * s.steps;  // [s]
+  if (!(s.rigSteadyFrom >= 0.0 && s.rigSteadyFrom < end - 0.5 * s.dt))
+    throwInput(n.file, n.field("steady_from"), formatValue(s.rigSteadyFrom),
+               "the steady window must start in [0, " + formatValue(end) + ") s, before the run ends (no step to average)");
 }
 
 }  // namespace
@@ -293,7 +340,7 @@ ModelOptions readOptions(const JsonNode& o) {
   return opt;
 }
 
-SceneSpec readScene(const std::string& path) {
+SceneSpec readScene(const std::string& path, bool force) {
   const nlohmann::json j = readJsonFile(path);
   KeyLog log;  // strict: a key no reader asked about is refused at the end
   const JsonNode root{j, path, "", &log};
@@ -337,6 +384,9 @@ SceneSpec readScene(const std::string& path) {
     s.levelSet = o.boolean("level_set", false);
     s.seriesEvery = o.integer("series_every", 1, 1, 1 << 30);
     s.steadyFrom = o.number("steady_from", -1.0);
+    if (o.has("steady_from") && !(s.steadyFrom >= 0.0 && s.steadyFrom < s.dt * s.steps - 0.5 * s.dt))
+      throwInput(path, o.field("steady_from"), formatValue(s.steadyFrom),
+                 "the steady window must start in [0, " + formatValue(s.dt * s.steps) + ") s, before the run ends");
     if (o.has("steady_x")) {
       s.steadyX = o.numbers("steady_x", 2, 2);
       if (!(s.steadyX[1] > s.steadyX[0]))
@@ -351,7 +401,7 @@ SceneSpec readScene(const std::string& path) {
     if (!b.j.is_object()) throwInput(path, b.path, "", "a body must be a JSON object");
     BodySpec body;
     body.name = b.string("name", "body" + std::to_string(i));
-    body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing, s.warnings);
+    body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing, s.warnings, force);
     body.pose.position = vec3(b, "position", Eigen::Vector3d::Zero());
     body.pose.orientation = rpyDegrees(vec3(b, "orientation_deg", Eigen::Vector3d::Zero()));
     body.twist.linear = vec3(b, "velocity", Eigen::Vector3d::Zero());

@@ -51,7 +51,8 @@ struct SceneSpec {
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.
-SceneSpec readScene(const std::string& path);
+// force: read what is only slow (a mesh file above 200 MB) instead of refusing it.
+SceneSpec readScene(const std::string& path, bool force = false);
 ModelOptions readOptions(const JsonNode& node);  // the "options" object
 
 }  // namespace scm::io

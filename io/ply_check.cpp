@@ -1,0 +1,99 @@
+#include "io/ply_check.hpp"
+
+#include <charconv>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "engine/errors.hpp"
+
+namespace scm::io {
+namespace {
+
+struct Element {
+  std::string name;
+  std::uint64_t count = 0;
+  int scalars = 0;      // scalar properties before the list (or all of them)
+  bool list = false;    // one list property (faces), after the scalars
+  int after = 0;        // scalar properties after the list
+};
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> w;
+  for (std::string s; in >> s;) w.push_back(s);
+  return w;
+}
+
+}  // namespace
+
+void checkAsciiPly(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throwInput(path, "mesh", path, "cannot open file");
+  std::string line;
+  std::uint64_t lineNo = 0;
+  auto bad = [&](const std::string& what) {
+    throwInput(path, "line " + std::to_string(lineNo), "\"" + line.substr(0, 60) + "\"", what);
+  };
+  if (!std::getline(in, line) || words(line) != std::vector<std::string>{"ply"}) return;  // assimp says what it is
+  ++lineNo;
+  std::vector<Element> elements;
+  bool ascii = false;
+  for (;;) {
+    if (!std::getline(in, line)) bad("the header has no end_header");
+    ++lineNo;
+    const std::vector<std::string> w = words(line);
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "end_header") break;
+    if (w[0] == "format") {
+      if (w.size() < 2) bad("format names no encoding");
+      ascii = w[1] == "ascii";
+      if (!ascii) return;  // binary: assimp reads exact byte counts
+    } else if (w[0] == "element") {
+      std::uint64_t n = 0;
+      if (w.size() != 3 || std::from_chars(w[2].data(), w[2].data() + w[2].size(), n).ec != std::errc())
+        bad("an element needs a name and a count");
+      elements.push_back({w[1], n});
+    } else if (w[0] == "property") {
+      if (elements.empty()) bad("a property before any element");
+      Element& e = elements.back();
+      if (w.size() >= 2 && w[1] == "list") {
+        if (e.list) bad("more than one list property in element '" + e.name + "' (not supported)");
+        e.list = true;
+      } else {
+        (e.list ? e.after : e.scalars) += 1;
+      }
+    }
+  }
+  if (!ascii) return;
+  // The body: one line per element instance, in header order.
+  for (const Element& e : elements)
+    for (std::uint64_t k = 0; k < e.count; ++k) {
+      do {
+        if (!std::getline(in, line))
+          throwInput(path, e.name + "[" + std::to_string(k) + "]", "end of file",
+                     "the file ends after " + std::to_string(k) + " of the " + std::to_string(e.count) + " " +
+                         e.name + " lines the header declares");
+        ++lineNo;
+      } while (words(line).empty());
+      const std::vector<std::string> w = words(line);
+      std::size_t want = std::size_t(e.scalars + e.after);
+      if (e.list) {
+        if (w.size() <= std::size_t(e.scalars)) bad(e.name + " " + std::to_string(k) + " lacks its list");
+        std::uint64_t n = 0;
+        const std::string& c = w[std::size_t(e.scalars)];
+        if (std::from_chars(c.data(), c.data() + c.size(), n).ec != std::errc() || n > 1000000)
+          bad(e.name + " " + std::to_string(k) + ": list count '" + c + "' is not a count");
+        want += 1 + std::size_t(n);
+        if (w.size() != want)
+          bad(e.name + " " + std::to_string(k) + " declares " + std::to_string(n) + " values in its list and gives " +
+              std::to_string(w.size() - std::size_t(e.scalars) - 1 - std::size_t(e.after)));
+      } else if (w.size() != want) {
+        bad(e.name + " " + std::to_string(k) + " has " + std::to_string(w.size()) + " values, the header declares " +
+            std::to_string(want));
+      }
+    }
+}
+
+}  // namespace scm::io
