@@ -34,18 +34,18 @@ std::string nearestKey(const std::string& key, const std::vector<std::string>& k
   std::string best;
   std::size_t bestD = std::string::npos;
   for (const std::string& k : known) {
-    // Levenshtein distance, one row at a time.
-    std::vector<std::size_t> row(k.size() + 1);
-    for (std::size_t b = 0; b <= k.size(); ++b) row[b] = b;
-    for (std::size_t a = 1; a <= key.size(); ++a) {
-      std::size_t diag = row[0];
-      row[0] = a;
-      for (std::size_t b = 1; b <= k.size(); ++b) {
-        const std::size_t up = row[b];
-        row[b] = std::min({row[b] + 1, row[b - 1] + 1, diag + (key[a - 1] == k[b - 1] ? 0 : 1)});
-        diag = up;
+    // Edit distance with adjacent transpositions (optimal string alignment): "kpih" is one
+    // step from "kphi", as a typist would count it.
+    const std::size_t m = key.size(), n = k.size();
+    std::vector<std::vector<std::size_t>> t(m + 1, std::vector<std::size_t>(n + 1));
+    for (std::size_t a = 0; a <= m; ++a) t[a][0] = a;
+    for (std::size_t b = 0; b <= n; ++b) t[0][b] = b;
+    for (std::size_t a = 1; a <= m; ++a)
+      for (std::size_t b = 1; b <= n; ++b) {
+        t[a][b] = std::min({t[a - 1][b] + 1, t[a][b - 1] + 1, t[a - 1][b - 1] + (key[a - 1] == k[b - 1] ? 0 : 1)});
+        if (a > 1 && b > 1 && key[a - 1] == k[b - 2] && key[a - 2] == k[b - 1]) t[a][b] = std::min(t[a][b], t[a - 2][b - 2] + 1);
       }
-    }
+    const std::vector<std::size_t> row = t[m];
     if (row[k.size()] < bestD) bestD = row[k.size()], best = k;
   }
   return bestD <= 3 && 2 * bestD < key.size() ? best : "";

@@ -27,6 +27,16 @@ Eigen::Vector3d vec3(const JsonNode& n, const std::string& key, const Eigen::Vec
   return {v[0], v[1], v[2]};
 }
 
+// An optional 3-vector whose components lie within +-limit (physical range; unit and why in `why`).
+Eigen::Vector3d bounded(const JsonNode& n, const std::string& key, double limit, const std::string& why) {
+  const Eigen::Vector3d v = vec3(n, key, Eigen::Vector3d::Zero());
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(v[k]) <= limit))
+      throwInput(n.file, n.field(key) + "[" + std::to_string(k) + "]", formatValue(v[k]),
+                 "must be within +-" + formatValue(limit) + " " + why);
+  return v;
+}
+
 kernels::FootprintMethod footprintMethod(const JsonNode& n, const std::string& key, const std::string& text) {
   if (text == "columns") return kernels::FootprintMethod::Columns;
   if (text == "rays") return kernels::FootprintMethod::Rays;
@@ -402,10 +412,10 @@ SceneSpec readScene(const std::string& path, bool force) {
     BodySpec body;
     body.name = b.string("name", "body" + std::to_string(i));
     body.mesh = readMesh(b.child("mesh"), s.model.grid.spacing, s.warnings, force);
-    body.pose.position = vec3(b, "position", Eigen::Vector3d::Zero());
+    body.pose.position = bounded(b, "position", 1e5, "m: beyond 100 km the 10 nm height resolution is lost");
     body.pose.orientation = rpyDegrees(vec3(b, "orientation_deg", Eigen::Vector3d::Zero()));
-    body.twist.linear = vec3(b, "velocity", Eigen::Vector3d::Zero());
-    body.twist.angular = vec3(b, "angular_velocity", Eigen::Vector3d::Zero());
+    body.twist.linear = bounded(b, "velocity", 1e3, "m/s");
+    body.twist.angular = bounded(b, "angular_velocity", 1e4, "rad/s");
     body.path = Trajectory::constant(body.pose, body.twist.linear, body.twist.angular);
     if (b.has("motion")) {
       const JsonNode motion = b.child("motion");

@@ -12,6 +12,9 @@ gtest_discover_tests(scm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # Command-line checks: bad inputs and the bevameter scene's contract (1 vs 2 threads).
 add_test(NAME cli.bad_inputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh $<TARGET_FILE:scm_cli> ${CMAKE_CURRENT_BINARY_DIR})
+# The table of refused inputs by category (tests/cli/bad_inputs.py: ~300 cases, ~35 s).
+add_test(NAME cli.bad_inputs_table
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.py $<TARGET_FILE:scm_cli> ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli.bevameter_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bevameter_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
@@ -36,7 +39,7 @@ add_test(NAME cli.extremes
 add_test(NAME cli.trust_warnings
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/trust_warnings.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(cli.bad_inputs cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
+set_tests_properties(cli.bad_inputs cli.bad_inputs_table cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
   cli.wheel_rig_contract cli.rover_contract cli.throughput_contract cli.trust_warnings cli.extremes PROPERTIES TIMEOUT 600)
 
 # The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with

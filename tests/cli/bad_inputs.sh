@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Bad input gets a one-line error naming the file, the field and the value, a non-zero
-# exit, and no summary.json. Usage: bad_inputs.sh SCM_BINARY WORK_DIR
+# Bad input gets a one-line error ("scm: error: ...") naming the file, the field and the value,
+# exit status 2, and no summary.json. tests/cli/bad_inputs.py holds the full table by category.
+# Usage: bad_inputs.sh SCM_BINARY WORK_DIR
 set -u
 scm="$1"
 work="$2/bad_inputs"
@@ -13,7 +14,8 @@ expect() {
   local out="$work/out_$name"
   local msg rc
   msg=$("$scm" run "$scene" --out "$out" --no-plot 2>&1 >/dev/null); rc=$?
-  if [ "$rc" -eq 0 ]; then echo "FAIL $name: exit 0"; fail=$((fail+1)); return; fi
+  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit $rc (want 2)"; fail=$((fail+1)); return; fi
+  if [ "${msg#scm: error: }" = "$msg" ]; then echo "FAIL $name: not an 'scm: error:' line: $msg"; fail=$((fail+1)); return; fi
   for s in "$@"; do
     if ! grep -qF -- "$s" <<<"$msg"; then echo "FAIL $name: message lacks '$s': $msg"; fail=$((fail+1)); return; fi
   done
@@ -119,7 +121,7 @@ else
 fi
 
 msg=$("$scm" run "$work/method.json" --out "$work/out_threads" --threads 0 2>&1); rc=$?
-if [ "$rc" -ne 0 ]; then echo "ok   threads_zero (exit $rc)"; passed=$((passed+1)); else echo "FAIL threads_zero"; fail=$((fail+1)); fi
+if [ "$rc" -eq 2 ]; then echo "ok   threads_zero (exit $rc)"; passed=$((passed+1)); else echo "FAIL threads_zero (exit $rc)"; fail=$((fail+1)); fi
 
 echo "$passed passed, $fail failed"
 [ "$fail" -eq 0 ]
