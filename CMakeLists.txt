@@ -13,6 +13,19 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(SCM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SCM_BUILD_APPS "Build the scm command line" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over every scm target (scripts/sanitize.sh
+# builds it in build-asan and runs the tests under it; docs/robustness.md).
+option(SCM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# libFuzzer harnesses (tests/fuzz) with ASan and UBSan; clang only (scripts/fuzz.sh).
+option(SCM_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang)" OFF)
+if(SCM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SCM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Order matters: TBB and embree in CONFIG mode before OpenVDB's module path,
 # whose own FindTBB.cmake would otherwise shadow TBB's config package.
@@ -52,6 +65,9 @@ endif()
 if(SCM_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
+endif()
+if(SCM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install and export: find_package(scm) -> scm::scm ----------------------

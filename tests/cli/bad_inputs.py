@@ -229,7 +229,14 @@ def build():
     mesh("stl_truncated_ascii", "m.stl", stl[:60], ["m.stl"])
     mesh("stl_truncated_binary", "m.stl", b"\0" * 80 + struct.pack("<I", 1000) + b"\0" * 30, ["m.stl"])
     mesh("stl_nan", "m.stl", stl.replace(b"vertex 0.2 0 0", b"vertex nan 0 0"), ["m.stl"])
+    mesh("stl_nul_bytes", "m.stl", stl.replace(b"vertex 0.2 0 0", b"vertex 0.2 \0\0 0"), ["m.stl"])
     mesh("gltf_garbage", "m.gltf", b'{"asset": {"version": "2.0"}, "meshes": 7}', ["m.gltf"])
+    mesh("gltf_bad_data_uri", "m.gltf", json.dumps({
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,@@@not-base64@@@"}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]}).encode(), ["m.gltf"])
     mesh("unsupported_ext", "m.3ds", tri, ["m.3ds", "unsupported"])
     mesh("missing_file", "gone.obj", None, ["gone.obj", "not found"])
     mesh("directory", "sub", None, ["sub", "not a regular file"])
