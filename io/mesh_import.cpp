@@ -73,7 +73,7 @@ scm::TriangleMesh importMesh(const std::string& path, const MeshImportOptions& o
     throwInput(path, "mesh", path,
                "unsupported mesh format '" + ext + "' (expected .obj, .stl, .ply, .gltf or .glb)");
 
-  if (ext == ".ply") checkAsciiPly(path);
+  if (ext == ".ply") checkPly(path);
 
   Assimp::Importer importer;
   // Only positions matter for contact; dropping normals (STL has one per face), texture

@@ -28,7 +28,7 @@ std::vector<std::string> words(const std::string& line) {
 
 }  // namespace
 
-void checkAsciiPly(const std::string& path) {
+void checkPly(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throwInput(path, "mesh", path, "cannot open file");
   std::string line;
@@ -36,10 +36,21 @@ void checkAsciiPly(const std::string& path) {
   auto bad = [&](const std::string& what) {
     throwInput(path, "line " + std::to_string(lineNo), "\"" + line.substr(0, 60) + "\"", what);
   };
-  if (!std::getline(in, line) || words(line) != std::vector<std::string>{"ply"}) return;  // assimp says what it is
+  // The header, strictly (assimp 5.2 loops forever on some malformed headers): "ply", one
+  // format line, elements with counts, typed properties, end_header.
+  static const char* const kTypes[] = {"char",  "uchar",  "short",  "ushort", "int",     "uint",    "float",
+                                       "double", "int8", "uint8", "int16", "uint16", "int32", "uint32",
+                                       "float32", "float64"};
+  auto isType = [](const std::string& t) {
+    for (const char* k : kTypes)
+      if (t == k) return true;
+    return false;
+  };
   ++lineNo;
+  if (!std::getline(in, line) || words(line) != std::vector<std::string>{"ply"})
+    bad("not a PLY file: its first line must be 'ply'");
   std::vector<Element> elements;
-  bool ascii = false;
+  bool ascii = false, format = false;
   for (;;) {
     if (!std::getline(in, line)) bad("the header has no end_header");
     ++lineNo;
@@ -47,9 +58,10 @@ void checkAsciiPly(const std::string& path) {
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "end_header") break;
     if (w[0] == "format") {
-      if (w.size() < 2) bad("format names no encoding");
+      if (format || w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+        bad("one format line: ascii, binary_little_endian or binary_big_endian, and a version");
+      format = true;
       ascii = w[1] == "ascii";
-      if (!ascii) return;  // binary: assimp reads exact byte counts
     } else if (w[0] == "element") {
       std::uint64_t n = 0;
       if (w.size() != 3 || std::from_chars(w[2].data(), w[2].data() + w[2].size(), n).ec != std::errc())
@@ -58,15 +70,20 @@ void checkAsciiPly(const std::string& path) {
     } else if (w[0] == "property") {
       if (elements.empty()) bad("a property before any element");
       Element& e = elements.back();
-      if (w.size() >= 2 && w[1] == "list") {
+      if (w.size() == 5 && w[1] == "list" && isType(w[2]) && isType(w[3])) {
         if (e.list) bad("more than one list property in element '" + e.name + "' (not supported)");
         e.list = true;
-      } else {
+      } else if (w.size() == 3 && isType(w[1])) {
         (e.list ? e.after : e.scalars) += 1;
+      } else {
+        bad("a property is 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
       }
+    } else {
+      bad("unknown header line");
     }
   }
-  if (!ascii) return;
+  if (!format) bad("the header has no format line");
+  if (!ascii) return;  // binary: assimp reads exact byte counts
   // The body: one line per element instance, in header order.
   for (const Element& e : elements)
     for (std::uint64_t k = 0; k < e.count; ++k) {

@@ -36,7 +36,8 @@ for reader in scene mesh dem; do
   bin="build-fuzz/tests/fuzz/fuzz_$reader"
   # Regressions first: every input that once crashed must now be refused cleanly.
   if compgen -G "tests/fuzz/regressions/$reader/*" >/dev/null; then
-    "$bin" -runs=0 tests/fuzz/regressions/"$reader"/* 2>&1 | tail -2 || status=1
+    "$bin" -timeout=20 -runs=0 tests/fuzz/regressions/"$reader"/* >"build-fuzz/regressions-$reader.log" 2>&1 \
+      || { status=1; echo "fuzz_$reader: a regression input fails again"; tail -30 "build-fuzz/regressions-$reader.log"; }
   fi
   # The scene harness reads datasets' soil and mesh paths relative to its input: run in datasets/scenes.
   echo "fuzz_$reader: ${seconds} s"

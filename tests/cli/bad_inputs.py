@@ -225,6 +225,11 @@ def build():
         mesh("ply_" + name, "m.ply", ply + face, ["m.ply"])
     mesh("ply_bad_vertex_line", "m.ply", ply.replace(b"0.2 0 0\n", b"0.2 0\n") + b"3 0 1 2\n", ["m.ply", "line"])
     mesh("ply_no_end_header", "m.ply", b"ply\nformat ascii 1.0\nelement vertex 3\n", ["m.ply"])
+    # found by fuzz_mesh: assimp looped forever on this header (tests/fuzz/regressions/mesh)
+    mesh("ply_bad_header_line", "m.ply", ply.replace(b"ply\n", b"ply\xd4\n").replace(b"property float y", b"property floa]t y"),
+         ["m.ply", "line 1"])
+    mesh("ply_unknown_header_line", "m.ply", ply.replace(b"end_header", b"el floa]t y\nend_header"),
+         ["m.ply", "unknown header line"])
     stl = b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.2 0 0\nvertex 0 0.2 0\nendloop\nendfacet\nendsolid x\n"
     mesh("stl_truncated_ascii", "m.stl", stl[:60], ["m.stl"])
     mesh("stl_truncated_binary", "m.stl", b"\0" * 80 + struct.pack("<I", 1000) + b"\0" * 30, ["m.stl"])
@@ -238,6 +243,7 @@ def build():
         "bufferViews": [{"buffer": 0, "byteLength": 36}],
         "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]}).encode(), ["m.gltf"])
     mesh("unsupported_ext", "m.3ds", tri, ["m.3ds", "unsupported"])
+    mesh("stl_300_mb", "m.stl", ("sparse", 300 * 1000 * 1000), ["'bodies[0].mesh.path'", "300 MB", "--force"])
     mesh("missing_file", "gone.obj", None, ["gone.obj", "not found"])
     mesh("directory", "sub", None, ["sub", "not a regular file"])
     mesh("empty_path", "", None, ["'bodies[0].mesh.path'", "names no mesh"])
@@ -327,6 +333,10 @@ def run_case(scm, work, category, name, files, argv, subs):
     for fname, content in files.items():
         path = os.path.join(w, fname)
         os.makedirs(os.path.dirname(path), exist_ok=True)
+        if isinstance(content, tuple):  # ("sparse", bytes): a large file that takes no disk
+            with open(path, "wb") as f:
+                f.truncate(content[1])
+            continue
         if isinstance(content, (dict, list)):
             content = json.dumps(content).encode()
         open(path, "wb").write(content)
