@@ -34,7 +34,10 @@ void checkPly(const std::string& path) {
   std::string line;
   std::uint64_t lineNo = 0;
   auto bad = [&](const std::string& what) {
-    throwInput(path, "line " + std::to_string(lineNo), "\"" + line.substr(0, 60) + "\"", what);
+    std::string shown = line.substr(0, 60);
+    for (char& c : shown)
+      if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';  // one printable line
+    throwInput(path, "line " + std::to_string(lineNo), "\"" + shown + "\"", what);
   };
   // The header, strictly (assimp 5.2 loops forever on some malformed headers): "ply", one
   // format line, elements with counts, typed properties, end_header.

@@ -66,6 +66,11 @@ add_test(NAME long.extremes
           ${CMAKE_CURRENT_BINARY_DIR}/long --long)
 set_tests_properties(long.extremes PROPERTIES LABELS long TIMEOUT 3600)
 
+# The fuzzers for 10 minutes each (scripts/fuzz.sh builds them with clang in build-fuzz; CI runs
+# them for 60 s each).
+add_test(NAME long.fuzz COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 600)
+set_tests_properties(long.fuzz PROPERTIES LABELS long TIMEOUT 3600)
+
 # The installed package: find_package(scm) -> scm::scm in a separate project.
 add_test(NAME install.consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
