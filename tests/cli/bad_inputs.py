@@ -4,7 +4,7 @@ names the file, the field and the value (each case lists what the line must hold
 summary.json. A table of cases by category, built from three valid scenes (press, wheel rig,
 bevameter) by changing one thing at a time, plus meshes, DEMs, command lines and output folders.
 
-  python3 tests/cli/bad_inputs.py SCM_BINARY WORK_DIR [--list]
+  python3 tests/cli/bad_inputs.py SCM_BINARY WORK_DIR [--list] [--only NAME_PART]
 
 Prints one line per case and a count per category; exits 1 if any case fails.
 """
@@ -179,6 +179,10 @@ def build():
             case("numeric ranges", base["scenario"] + "_" + p.replace(".", "_") + "_" + str(v), with_(base, p, v),
                  ["'" + label])
     case("numeric ranges", "press_dt_1e308", with_(PRESS, "dt", 1e308), ["body 'b' at t = 0 s", "21 m range"])
+    case("numeric ranges", "press_spacing_1e-9", with_(PRESS, "terrain.spacing", 1e-9),
+         ["'bodies[0].mesh.diameter'", "meshed every 1e-09 m, the terrain spacing"])
+    case("numeric ranges", "press_outputs_steady_from_late", with_(PRESS, "outputs.steady_from", 5.0),
+         ["'outputs.steady_from'", "before the run ends"])
     case("numeric ranges", "press_spacing_1e-12", with_(PRESS, "terrain.spacing", 1e-12), ["'terrain.size[0]'", "2^30"])
     case("numeric ranges", "press_velocity_huge", with_(PRESS, "bodies.0.velocity", [0, 0, -1e9]),
          ["'bodies[0].velocity[2]'", "m/s"])
@@ -392,7 +396,10 @@ def main():
         return
     os.makedirs(work, exist_ok=True)
     failed, per = 0, {}
+    only = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else None
     for category, name, files, argv, subs in cases:
+        if only and only not in name:
+            continue
         problems, line = run_case(scm, work, category, name, files, argv, subs)
         per.setdefault(category, [0, 0])[0 if not problems else 1] += 1
         if problems:
