@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "engine/errors.hpp"
+#include "io/csv_row.hpp"
 #include "io/temporary_path.hpp"
 
 namespace scm::io {
@@ -37,10 +38,12 @@ void PressSeriesWriter::add(const std::vector<PressSample>& samples, int erosion
     const PressSample& s = samples[b];
     const auto& F = s.wrench.force;
     const auto& M = s.wrench.moment;
-    // %.10g is what the other CSV writers' setprecision(10) gives.
-    std::fprintf(file_, "%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%zu,%zu,%zu,%d\n",
-                 names_[b].c_str(), s.time, F.x(), F.y(), F.z(), M.x(), M.y(), M.z(), s.sinkage, s.area, s.bstar,
-                 s.displaced, s.deposited, s.nodes, s.patches, s.clamped, erosionPasses);
+    // 10 significant digits, what the other CSV writers' setprecision(10) gives.
+    CsvRow row;
+    row.text(names_[b]).number(s.time).number(F.x()).number(F.y()).number(F.z()).number(M.x()).number(M.y());
+    row.number(M.z()).number(s.sinkage).number(s.area).number(s.bstar).number(s.displaced).number(s.deposited);
+    row.integer(std::int64_t(s.nodes)).integer(std::int64_t(s.patches)).integer(std::int64_t(s.clamped));
+    row.integer(erosionPasses).write(file_);
     BodyStats& st = stats_[b];
     st.last = s;
     st.displaced += s.displaced;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "engine/errors.hpp"
+#include "io/csv_row.hpp"
 #include "io/temporary_path.hpp"
 
 namespace scm::io {
@@ -47,9 +48,10 @@ void RigSeriesWriter::close() {
 void RigSeriesWriter::add(std::size_t c, const RigSample& s) {
   Part& p = parts_[c];
   if (p.step++ % std::size_t(every_) != 0) return;
-  // %.10g is what the other CSV writers' setprecision(10) gives.
-  std::fprintf(p.file, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", p.slip, s.time, s.x, s.z,
-               s.drawbarPull, s.torque, s.verticalForce, s.sinkage, s.slip);
+  // 10 significant digits, what the other CSV writers' setprecision(10) gives.
+  CsvRow row;
+  row.number(p.slip).number(s.time).number(s.x).number(s.z).number(s.drawbarPull).number(s.torque);
+  row.number(s.verticalForce).number(s.sinkage).number(s.slip).write(p.file);
 }
 
 std::string RigSeriesWriter::finish() {
