@@ -63,12 +63,6 @@ nlohmann::json bekker(double n, double kc, double kphi) { return {{"n", n}, {"kc
 
 }  // namespace
 
-void ensureDirectory(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throwInput("", "--out", dir, "cannot create output folder: " + ec.message());
-}
-
 std::string writeFileAtomic(const std::string& dir, const std::string& name, const std::string& text) {
   const fs::path final = fs::path(dir) / name;
   const fs::path tmp = temporarySibling(final);

@@ -17,7 +17,6 @@ namespace scm::io {
 
 // Writes text to dir/name atomically; returns the path.
 std::string writeFileAtomic(const std::string& dir, const std::string& name, const std::string& text);
-void ensureDirectory(const std::string& dir);  // InputError naming the folder if impossible
 
 // The paper's Tab. 2 as read in spec §8, for printing beside scm's identification.
 nlohmann::json paperTable2();
