@@ -9,6 +9,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
+# A fixed seed (FUZZ_SEED, default 1) makes a CI run repeatable; FUZZ_SEED=0 lets libFuzzer pick.
+seed="${FUZZ_SEED:-1}"
 for p in clang libclang-rt-14-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
@@ -42,7 +44,7 @@ for reader in scene mesh dem; do
   # The scene harness reads datasets' soil and mesh paths relative to its input: run in datasets/scenes.
   echo "fuzz_$reader: ${seconds} s"
   (cd "$( [ "$reader" = scene ] && echo datasets/scenes || echo . )" && \
-    "$OLDPWD/$bin" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=65536 \
+    "$OLDPWD/$bin" -seed="$seed" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=65536 \
       -artifact_prefix="$OLDPWD/$crashes/" -print_final_stats=1 "$OLDPWD/$corpus" 2>"$OLDPWD/build-fuzz/fuzz-$reader.log") \
     || { status=1; echo "fuzz_$reader: FOUND something, see build-fuzz/fuzz-$reader.log and $crashes/"; tail -30 "build-fuzz/fuzz-$reader.log"; }
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "build-fuzz/fuzz-$reader.log" | sed "s/^/fuzz_$reader: /" || true
