@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "engine/errors.hpp"
 
@@ -59,7 +60,7 @@ WorkEstimate estimateWork(const io::SceneSpec& scene) {
       for (double d : b.resolutions) {
         const double window = windowOf(0.5 * D, d, 1e300);
         // The probe's bottom is meshed every d/2; the paper probe's rim every d.
-        const double tris = 8.0 * (D / d + 2.0) * (D / d + 2.0) + 4.0 * std::max(double(b.fineRimSegments), M_PI * D / d);
+        const double tris = 8.0 * (D / d + 2.0) * (D / d + 2.0) + 4.0 * std::max(double(b.fineRimSegments), std::numbers::pi * D / d);
         e.steps += steps * perCaseSet;
         e.nodeSteps += steps * perCaseSet * window;
         e.windowNodes = std::max(e.windowNodes, window);

@@ -63,6 +63,14 @@ def with_(base, path, value):
 DELETE = object()
 
 
+def get(base, path):
+    """The value at the dotted path (list indices as numbers)."""
+    node = base
+    for k in path.split("."):
+        node = node[int(k) if k.isdigit() else k]
+    return node
+
+
 def png16(w, h, depth=16, colour=0, rows=None, truncate=None):
     """A greyscale PNG of w x h pixels (all mid-grey), optionally cut short."""
     px = (b"\x80\x00" if depth == 16 else b"\x80") * w
@@ -150,7 +158,7 @@ def build():
                        (PRESS, "soil.n"), (PRESS, "bodies.0.mesh.diameter"), (RIG, "rig.mass"), (RIG, "rig.slip"),
                        (BEV, "bevameter.diameters")]:
         for tname, v in [("string", "0.1"), ("object", {"x": 1}), ("bool", True), ("null", None), ("list", [1, 2])]:
-            orig = eval("base" + "".join("[%s]" % (k if k.isdigit() else repr(k)) for k in path.split(".")))
+            orig = get(base, path)
             if type(orig) is type(v) or (isinstance(orig, list) and tname == "list") or \
                     (isinstance(orig, bool) and tname == "bool"):
                 continue

@@ -5,12 +5,14 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace scm::fuzz {
 
 inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& extension) {
-  const std::string path = "/tmp/scm-fuzz-" + std::to_string(::getpid()) + extension;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("scm-fuzz-" + std::to_string(::getpid()) + extension)).string();
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     if (size) std::fwrite(data, 1, size, f);
     std::fclose(f);
