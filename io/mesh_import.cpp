@@ -1,5 +1,6 @@
 #include "io/mesh_import.hpp"
 
+#include <assimp/BaseImporter.h>
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -14,7 +15,9 @@
 #include <exception>
 #include <filesystem>
 #include <limits>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "engine/errors.hpp"
 #include "io/ply_check.hpp"
@@ -41,6 +44,25 @@ Eigen::Matrix3d upRotation(UpAxis up, const std::string& where) {
     default: throwInput(where, "up_axis", std::to_string(int(up)), "unknown up axis");
   }
   return r;
+}
+
+// Leaves the importer with only the loaders that claim this extension. When a file's content
+// does not fit its extension (a PLY named .glb), assimp otherwise falls back to guessing the
+// format from the content among all of its ~60 loaders, and some of them loop without end on
+// malformed input (the fuzzer found a PLY named .glb that hung in a seek loop). With the
+// others removed, such a file is refused as "no suitable reader".
+void keepOnlyImportersFor(Assimp::Importer& importer, const std::string& extension) {
+  std::vector<Assimp::BaseImporter*> others;
+  for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    Assimp::BaseImporter* loader = importer.GetImporter(i);
+    std::set<std::string> claimed;
+    loader->GetExtensionList(claimed);
+    if (!claimed.count(extension)) others.push_back(loader);
+  }
+  for (Assimp::BaseImporter* loader : others) {
+    // A removed loader is ours to delete: the Importer deletes only those still registered.
+    if (importer.UnregisterLoader(loader) == aiReturn_SUCCESS) delete loader;
+  }
 }
 
 }  // namespace
@@ -76,6 +98,7 @@ scm::TriangleMesh importMesh(const std::string& path, const MeshImportOptions& o
   if (ext == ".ply") checkPly(path);
 
   Assimp::Importer importer;
+  keepOnlyImportersFor(importer, ext.substr(1));
   // Only positions matter for contact; dropping normals (STL has one per face), texture
   // coordinates and colours lets JoinIdenticalVertices merge vertices that share a position.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
@@ -90,7 +113,13 @@ scm::TriangleMesh importMesh(const std::string& path, const MeshImportOptions& o
   } catch (const std::exception& e) {  // assimp normally catches its own; be sure
     throwInput(path, "mesh", path, std::string("cannot read mesh: ") + e.what());
   }
-  if (!scene) throwInput(path, "mesh", path, std::string("cannot read mesh: ") + importer.GetErrorString());
+  if (!scene) {
+    const std::string why = importer.GetErrorString();
+    if (why.rfind("No suitable reader found", 0) == 0)  // keepOnlyImportersFor left none that fits
+      throwInput(path, "mesh", path, "cannot read mesh: the content is not a " + ext.substr(1) + " file (no " + ext +
+                                         " reader accepts it; is the extension right?)");
+    throwInput(path, "mesh", path, "cannot read mesh: " + why);
+  }
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
     throwInput(path, "mesh", path, "cannot read mesh: scene is incomplete");
 

@@ -4,12 +4,21 @@
 # datasets/ and tests/fuzz/seeds/, runs each for SECONDS (default 60), and keeps what it found
 # in build-fuzz/crashes-READER/. Exit 1 on any crash, leak, timeout or sanitizer report.
 #   bash scripts/fuzz.sh [SECONDS]
+#   bash scripts/fuzz.sh ci     # what .ci/run does: a fixed number of inputs per reader (about
+#                               # 60 s each here) from a fresh corpus, so a slower machine tries as
+#                               # many as this one (the inputs themselves still differ from run to
+#                               # run: two runs with one seed diverge after a few hundred inputs)
 # A crash input becomes a regression case: copy it to tests/fuzz/regressions/READER/ (each one
 # is rerun by scripts/fuzz.sh before fuzzing) and fix the reader.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
-# A fixed seed (FUZZ_SEED, default 1) makes a CI run repeatable; FUZZ_SEED=0 lets libFuzzer pick.
+declare -A runs=()
+if [ "$seconds" = ci ]; then
+  seconds=600  # only a safety limit: the runs below end each reader first
+  runs=([scene]=150000 [mesh]=4000 [dem]=250000)
+fi
+# A fixed seed (FUZZ_SEED, default 1) starts every run alike; FUZZ_SEED=0 lets libFuzzer pick.
 seed="${FUZZ_SEED:-1}"
 for p in clang libclang-rt-14-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -30,6 +39,7 @@ export UBSAN_OPTIONS="suppressions=$sup/ubsan.supp:print_stacktrace=1:halt_on_er
 status=0
 for reader in scene mesh dem; do
   corpus="build-fuzz/corpus-$reader"; crashes="build-fuzz/crashes-$reader"
+  [ -n "${runs[$reader]:-}" ] && rm -rf "$corpus"
   mkdir -p "$corpus" "$crashes"
   case "$reader" in
     scene) cp datasets/scenes/*.json datasets/soils/*.json "$corpus/" ;;
@@ -42,9 +52,10 @@ for reader in scene mesh dem; do
       || { status=1; echo "fuzz_$reader: a regression input fails again"; tail -30 "build-fuzz/regressions-$reader.log"; }
   fi
   # The scene harness reads datasets' soil and mesh paths relative to its input: run in datasets/scenes.
-  echo "fuzz_$reader: ${seconds} s"
+  limit=(-max_total_time="$seconds"); [ -n "${runs[$reader]:-}" ] && limit+=(-runs="${runs[$reader]}")
+  echo "fuzz_$reader: ${runs[$reader]:-$seconds s}${runs[$reader]:+ inputs}"
   (cd "$( [ "$reader" = scene ] && echo datasets/scenes || echo . )" && \
-    "$OLDPWD/$bin" -seed="$seed" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=65536 \
+    "$OLDPWD/$bin" -seed="$seed" "${limit[@]}" -timeout=20 -rss_limit_mb=4096 -max_len=65536 \
       -artifact_prefix="$OLDPWD/$crashes/" -print_final_stats=1 "$OLDPWD/$corpus" 2>"$OLDPWD/build-fuzz/fuzz-$reader.log") \
     || { status=1; echo "fuzz_$reader: FOUND something, see build-fuzz/fuzz-$reader.log and $crashes/"; tail -30 "build-fuzz/fuzz-$reader.log"; }
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "build-fuzz/fuzz-$reader.log" | sed "s/^/fuzz_$reader: /" || true

@@ -242,6 +242,10 @@ def build():
          ["m.ply", "line 1"])
     mesh("ply_unknown_header_line", "m.ply", ply.replace(b"end_header", b"el floa]t y\nend_header"),
          ["m.ply", "unknown header line"])
+    # found by fuzz_mesh: a PLY named .glb sent assimp guessing among all its loaders, one of
+    # which hung (tests/fuzz/regressions/mesh/ply-named-glb.bin)
+    for ext in ("glb", "gltf"):
+        mesh("ply_named_" + ext, "m." + ext, ply + b"3 0 1 2\n", ["m." + ext, "not a " + ext])
     stl = b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.2 0 0\nvertex 0 0.2 0\nendloop\nendfacet\nendsolid x\n"
     mesh("stl_truncated_ascii", "m.stl", stl[:60], ["m.stl"])
     mesh("stl_truncated_binary", "m.stl", b"\0" * 80 + struct.pack("<I", 1000) + b"\0" * 30, ["m.stl"])
