@@ -6,7 +6,8 @@
 
 namespace scm::app {
 
-Progress::Progress(std::string what) : what_(std::move(what)), tty_(isatty(STDERR_FILENO) == 1) {}
+Progress::Progress(std::string what, bool enabled)
+    : what_(std::move(what)), tty_(enabled && isatty(STDERR_FILENO) == 1) {}
 
 void Progress::operator()(std::size_t done, std::size_t total) {
   if (!tty_ || total == 0) return;

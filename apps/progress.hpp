@@ -7,7 +7,7 @@ namespace scm::app {
 
 class Progress {
  public:
-  explicit Progress(std::string what);
+  explicit Progress(std::string what, bool enabled = true);  // enabled: shown when stderr is a terminal
   void operator()(std::size_t done, std::size_t total);
   void finish();
 

@@ -2,307 +2,13 @@
 //   scm run SCENE.json --out DIR [--threads N] [--no-plot]
 // Exit status 0 on success; on any error (bad input, the command line, a failure mid-run) one
 // line "scm: error: ..." on standard error and status 2.
-#include <tbb/global_control.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <memory>
-#include <mutex>
+#include <string>
 
-#include "apps/progress.hpp"
-#include "apps/references.hpp"
-#include "apps/trust.hpp"
-#include "apps/work_estimate.hpp"
-#include "engine/slip_sweep.hpp"
-#include "engine/bevameter.hpp"
+#include "apps/run_scene.hpp"
 #include "engine/errors.hpp"
-#include "engine/press.hpp"
-#include "engine/timing.hpp"
-#include "io/output_folder.hpp"
-#include "io/outputs.hpp"
-#include "io/rig_series_writer.hpp"
-#include "io/scene.hpp"
-#include "io/terrain_image.hpp"
-#include "io/terrain_vdb.hpp"
-
-namespace fs = std::filesystem;
-
-namespace {
-
-// Plots are drawn from the CSV by a matplotlib script; a machine without matplotlib
-// still gets every result file, and the summary says the plot is missing.
-std::string drawPlot(const std::string& script, const std::string& dir) {
-  for (const char* base : {SCM_SCRIPTS_DIR, SCM_INSTALLED_SCRIPTS_DIR}) {
-    const fs::path p = fs::path(base) / script;
-    if (!fs::exists(p)) continue;
-    const std::string cmd = "/usr/bin/python3 '" + p.string() + "' '" + dir + "' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return "ok";
-    return "failed (is python3-matplotlib installed?)";
-  }
-  return "script not found";
-}
-
-// The process's peak resident set (VmHWM in /proc/self/status) [bytes]; 0 where unknown.
-std::uint64_t peakRssBytes() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::uint64_t(std::stoull(line.substr(6))) * 1024u;  // kB
-  return 0;
-}
-
-// Where the run's time went, as shares of the stage times' sum.
-void printTiming(const scm::RunTiming& t) {
-  const scm::StageTimes& s = t.stages;
-  const double total = std::max(s.total(), 1e-300);
-  std::printf("timing: %llu steps, %.3g s wall, %.3g s simulated, real-time factor %.3g\n",
-              (unsigned long long)t.steps, t.wallSeconds, t.simulatedSeconds, t.realTimeFactor());
-  std::printf("stages: pose %.1f%%, footprint %.1f%%, contact %.1f%%, displacement %.1f%%, deposition %.1f%%, "
-              "erosion %.1f%%, output %.1f%% (of %.3g s)\n",
-              100 * s.pose / total, 100 * s.footprint / total, 100 * s.contact / total, 100 * s.displacement / total,
-              100 * s.deposition / total, 100 * s.erosion / total, 100 * s.output / total, s.total());
-}
-
-int run(const std::string& scenePath, const std::string& outArg, int threads, bool plot, bool force) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-  const auto t0 = std::chrono::steady_clock::now();
-  const scm::io::SceneSpec scene = scm::io::readScene(scenePath, force);
-  for (const std::string& w : scene.warnings) std::fprintf(stderr, "scm: warning: %s\n", w.c_str());
-  // Bounds up front: what cannot fit is refused, what only runs long needs --force.
-  const std::string slow = scm::app::checkWork(scene, scm::app::estimateWork(scene), force);
-  if (!slow.empty()) std::fprintf(stderr, "scm: warning: %s\n", slow.c_str());
-  // Written whole or not at all: into a fresh folder that replaces --out when the run ends.
-  scm::io::OutputFolder folder(outArg);
-  const std::string& out = folder.path();
-
-  // Wall time from here (the scene read) to the summary; stage times from the worlds.
-  scm::RunTiming timing;
-  const auto tRun = std::chrono::steady_clock::now();
-  nlohmann::json summary;
-  std::uint64_t runPeak = 0;  // peak RSS before the final terrain export [bytes]
-  if (scene.scenario == scm::io::Scenario::Bevameter) {
-    scm::app::Progress bar("bevameter");
-    const scm::BevameterResult r =
-        scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter, std::ref(bar));
-    bar.finish();
-    for (const auto& c : r.cases) {
-      timing.steps += c.steps;
-      timing.simulatedSeconds += double(c.steps);  // quasi-static: dt = 1 s per sinkage step
-      timing.stages += c.timing;
-    }
-    {
-      const scm::StageClock clock(timing.stages.output);
-      summary = scm::io::writeBevameterOutputs(out, scene, r);
-    }
-    if (plot) {
-      summary["files"]["plot"] = "bevameter.png";
-      summary["plot"] = drawPlot("plot_bevameter.py", out);
-    }
-    std::printf("%-8s %-6s %-7s %9s %9s %9s   (identified vs applied n %.3g kc %.6g kphi %.6g)\n", "method",
-                "probe", "d [m]", "n err", "kc err", "kphi err", scene.model.soil.n, scene.model.soil.kc,
-                scene.model.soil.kphi);
-    for (const auto& id : r.identification)
-      std::printf("%-8s %-6s %-7.4g %+8.3f%% %+8.3f%% %+8.3f%%\n", scm::methodName(id.method), scm::probeName(id.probe),
-                  id.resolution, 100 * (id.identified.n / scene.model.soil.n - 1),
-                  100 * (id.identified.kc / scene.model.soil.kc - 1),
-                  100 * (id.identified.kphi / scene.model.soil.kphi - 1));
-    for (auto& [m, e] : summary["max_force_error"].items())
-      std::printf("max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter.fitMinSinkage, m.c_str(),
-                  100 * e.get<double>());
-  } else if (scene.scenario == scm::io::Scenario::WheelRig) {
-    scm::app::Progress bar("slip sweep");
-    scm::WheelSpec wheel{scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps};
-    // Each case's deformed terrain, written as its case ends (cases run in parallel).
-    std::mutex written;
-    std::vector<nlohmann::json> terrains(scene.slips.size());
-    std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
-    std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
-    scm::ErosionState::Totals erosion;  // over the cases
-    auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
-      char tag[32];
-      std::snprintf(tag, sizeof tag, "slip%.3f", slip);
-      nlohmann::json t = {{"slip", slip}};
-      std::lock_guard<std::mutex> lock(written);
-      timing.steps += world.steps;
-      timing.simulatedSeconds += world.time;
-      timing.stages += world.timing;
-      for (const auto& b : world.scratch) {
-        subcellSteps += b.footprintSteps;
-        subcellFallbacks += b.footprintFallbacks;
-        raysWalked += b.nodeRaysWalked;
-        raysCast += b.nodeRaysCast;
-        raysOutside += b.nodeRaysOutside;
-      }
-      const scm::ErosionState::Totals& e = world.erosion.totals;
-      erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
-      erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
-      runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
-      t["touched_nodes"] = world.soil.touchedNodes();
-      t["bytes"] = world.soil.memoryBytes();
-      touchedNodes += world.soil.touchedNodes();
-      terrainBytes += world.soil.memoryBytes();
-      const scm::StageClock clock(timing.stages.output);
-      if (scene.vdb) {
-        scm::io::TerrainVdbOptions o;
-        o.levelSet = scene.levelSet;
-        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
-                                 world.soil, o);
-        t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
-      }
-      if (scene.png) {
-        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
-                                 world.soil);
-        t["png"] = "terrain_" + std::string(tag) + ".png";
-      }
-      terrains[c] = t;
-    };
-    std::vector<double> caseSlips = scene.slips;  // the sweep's case order
-    std::sort(caseSlips.begin(), caseSlips.end());
-    scm::io::RigSeriesWriter series(out, caseSlips, scene.seriesEvery);
-    std::vector<scm::StageTimes> seriesTime(caseSlips.size());  // per case: no shared sum across threads
-    auto sample = [&](std::size_t c, const scm::RigSample& s) {
-      const scm::StageClock clock(seriesTime[c].output);
-      series.add(c, s);
-    };
-    const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
-                                         scene.rigSteadyFrom, std::ref(bar), terrain, sample);
-    for (const auto& t : seriesTime) timing.stages += t;
-    bar.finish();
-    const double W = scene.rig.mass * scene.rig.gravity;  // [N]
-    const double perWheel = W / double(scene.rig.wheelOffsets.size());
-    {
-      const scm::StageClock clock(timing.stages.output);
-      std::vector<double> bekkerBstar;
-      for (const auto& p : sweep)
-        bekkerBstar.push_back(p.bstar() > 0.0 ? scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius,
-                                                                             scene.wheelWidth, p.bstar())
-                                              : 0.0);
-      summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerBstar);
-      series.finish();
-    }
-    summary["terrains"] = terrains;
-    summary["terrain"] = {{"touched_nodes", touchedNodes},
-                          {"bytes", terrainBytes},
-                          {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
-                          {"cases", scene.slips.size()}};
-    summary["footprint"] = {{"subcell_footprints", subcellSteps}, {"sampled_fallbacks", subcellFallbacks},
-                            {"node_rays_walked", raysWalked}, {"node_rays_cast", raysCast},
-                            {"node_rays_outside", raysOutside}};
-    summary["erosion"] = scm::io::erosionSummary(erosion);
-    summary["bekker_exact"] = scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
-    // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
-    double bstar = 0.0;
-    for (const auto& p : sweep) bstar += p.bstar() / double(sweep.size());
-    summary["bstar"] = bstar;
-    summary["bekker_exact_bstar"] =
-        bstar > 0.0 ? scm::app::bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth, bstar)
-                    : 0.0;
-    std::printf("%-8s %12s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]", "drift [N]");
-    for (const auto& p : sweep)
-      std::printf("%-8.3f %12.3f %12.4f %12.3f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage,
-                  p.drawbarPullDrift);
-    scm::app::warnUntrustedCases(scenePath, scene, sweep, W);
-    std::printf("Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm with b = the width %.3f m, %.3f mm "
-                "with the run's b* %.4f m\n",
-                perWheel, 1e3 * summary["bekker_exact"].get<double>(), scene.wheelWidth,
-                1e3 * summary["bekker_exact_bstar"].get<double>(), bstar);
-    if (plot && sweep.size() > 1) {
-      summary["files"]["plot"] = "sweep.png";
-      summary["plot"] = drawPlot("plot_slip_sweep.py", out);
-    }
-  } else {
-    scm::World world;
-    std::vector<scm::Trajectory> paths;
-    for (const auto& b : scene.bodies) {
-      world.addBody(scm::Body(b.name, b.mesh, b.mu, b.vEps));
-      world.bodies.back().setPose(b.pose);
-      world.bodies.back().setTwist(b.twist);
-      paths.push_back(b.path);
-    }
-    scm::app::Progress bar("press");
-    nlohmann::json snapshots = nlohmann::json::array();
-    auto snapshot = [&](const std::string& tag, double t) {
-      const scm::StageClock clock(world.timing.output);
-      nlohmann::json s = {{"time", t}};
-      if (scene.vdb) {
-        scm::io::TerrainVdbOptions o;
-        o.levelSet = scene.levelSet;
-        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.soil, o);
-        s["vdb"] = "terrain_" + tag + ".vdb";
-      }
-      if (scene.png) {
-        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.soil);
-        s["png"] = "terrain_" + tag + ".png";
-      }
-      snapshots.push_back(s);
-    };
-    std::size_t nextSnapshot = 0;
-    std::vector<std::string> names;
-    for (const auto& b : world.bodies) names.push_back(b.name());
-    scm::io::PressSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
-    const scm::PressResult r = scm::runPress(
-        scene.model, world, paths, scene.dt, scene.steps,
-        [&](std::size_t k, double t) {
-          bar(k + 1, std::size_t(scene.steps));
-          while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
-            char tag[32];
-            std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
-            snapshot(tag, t);
-          }
-        },
-        [&](const std::vector<scm::PressSample>& samples, int passes) {
-          const scm::StageClock clock(world.timing.output);
-          series.add(samples, passes);
-        },
-        false);
-    bar.finish();
-    runPeak = peakRssBytes();
-    snapshot("final", world.time);
-    {
-      const scm::StageClock clock(world.timing.output);
-      summary = scm::io::writePressOutputs(out, scene, r, series, world);
-    }
-    timing.steps = world.steps;
-    timing.simulatedSeconds = world.time;
-    timing.stages = world.timing;
-    summary["snapshots"] = snapshots;
-    summary["erosion"] = scm::io::erosionSummary(world.erosion.totals);
-    for (const auto& b : summary["bodies"])
-      std::printf("%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
-                  b["name"].get<std::string>().c_str(), b["max_sinkage"].get<double>(),
-                  b["final_force"][0].get<double>(), b["final_force"][1].get<double>(),
-                  b["final_force"][2].get<double>(), b["displaced_volume"].get<double>());
-    std::printf("volume: displaced %.6g m^3, deposited %.6g m^3, relative error %.3g\n",
-                summary["volume"]["displaced"].get<double>(), summary["volume"]["deposited"].get<double>(),
-                summary["volume"]["relative_error"].get<double>());
-    std::printf("terrain: %llu touched nodes, %.2f bytes per touched node\n",
-                (unsigned long long)summary["terrain"]["touched_nodes"].get<std::uint64_t>(),
-                summary["terrain"]["bytes_per_touched_node"].get<double>());
-  }
-  summary["scene"] = scenePath;
-  summary["name"] = scene.name;
-  summary["soil"] = {{"name", scene.model.soil.name}, {"file", scene.soilFile}};
-  summary["threads"] = threads;
-  summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  timing.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tRun).count();
-  summary["timing"] = scm::io::timingSummary(timing);
-  summary["memory"] = {{"peak_rss_bytes", peakRssBytes()}, {"run_peak_rss_bytes", runPeak ? runPeak : peakRssBytes()}};
-  printTiming(timing);
-  scm::io::writeSummary(out, summary);
-  folder.commit();
-  std::printf("outputs in %s (summary: %s)\n", outArg.c_str(), (fs::path(outArg) / "summary.json").string().c_str());
-  return 0;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"scm: the DLR Soil Contact Model (terramechanics) engine"};
@@ -316,7 +22,8 @@ int main(int argc, char** argv) {
   runCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   runCmd->add_flag("--no-plot", noPlot, "do not draw plots");
   bool force = false;
-  runCmd->add_flag("--force", force, "run a scene whose estimated time exceeds 4 hours, or read a mesh file above 200 MB");
+  runCmd->add_flag("--force", force,
+                   "run a scene whose estimated time exceeds 4 hours, or read a mesh file above 200 MB");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help (CallForHelp is one)
@@ -329,7 +36,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run(scene, out, threads, !noPlot, force);
+    scm::app::RunOptions opt;
+    opt.threads = threads, opt.plot = !noPlot, opt.force = force;
+    scm::app::runScene(scene, out, opt);
+    return 0;
   } catch (const scm::RunError& e) {  // mid-run: the message names the body and the time
     std::fprintf(stderr, "scm: error: %s: %s\n", scene.c_str(), e.what());
     return 2;
