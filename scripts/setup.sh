@@ -10,7 +10,8 @@ packages=(g++ cmake ninja-build pkg-config
   libopenvdb-dev libboost-iostreams-dev zlib1g-dev python3-imath
   libbenchmark-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev libcli11-dev libpng-dev libfftw3-dev
-  libopenvdb-tools python3-matplotlib)
+  libopenvdb-tools python3-matplotlib
+  python3-dev pybind11-dev python3-pytest)
 
 missing=()
 for p in "${packages[@]}"; do
