@@ -15,12 +15,19 @@ pybind11_add_module(scm_python MODULE NO_EXTRAS scm_module.cpp)
 set_target_properties(scm_python PROPERTIES OUTPUT_NAME _scm LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/scm)
 target_link_libraries(scm_python PRIVATE scm_app)
 target_compile_options(scm_python PRIVATE ${SCM_WARNINGS})
-# The pure-Python part beside the extension, copied at build time so edits reach build/python.
-add_custom_command(TARGET scm_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/scm/__init__.py
-          ${PROJECT_BINARY_DIR}/python/scm/__init__.py)
+# The pure-Python part beside the extension, copied whenever a file changes.
+file(GLOB SCM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scm/*.py)
+set(copied)
+foreach(src ${SCM_PYTHON_SOURCES})
+  get_filename_component(name ${src} NAME)
+  set(dst ${PROJECT_BINARY_DIR}/python/scm/${name})
+  add_custom_command(OUTPUT ${dst} COMMAND ${CMAKE_COMMAND} -E copy ${src} ${dst} DEPENDS ${src})
+  list(APPEND copied ${dst})
+endforeach()
+add_custom_target(scm_python_files ALL DEPENDS ${copied})
+add_dependencies(scm_python scm_python_files)
 set(SCM_PYTHON_INSTALL_DIR "lib/python3.${Python3_VERSION_MINOR}/dist-packages/scm"
     CACHE STRING "where cmake --install puts the Python package, relative to the prefix")
 install(TARGETS scm_python LIBRARY DESTINATION ${SCM_PYTHON_INSTALL_DIR})
-install(FILES scm/__init__.py DESTINATION ${SCM_PYTHON_INSTALL_DIR})
+install(FILES ${SCM_PYTHON_SOURCES} DESTINATION ${SCM_PYTHON_INSTALL_DIR})
 set(SCM_PYTHON ${Python3_EXECUTABLE} PARENT_SCOPE)  # the interpreter the tests use

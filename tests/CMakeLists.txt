@@ -75,11 +75,11 @@ set_tests_properties(long.fuzz PROPERTIES LABELS long TIMEOUT 3600)
 add_test(NAME install.consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 900)
-# The Python module (python/, pybind11): scm.run_scene against summary.json, the command line
-# and 1 vs 2 threads, and its errors (tests/python, pytest; ~10 s).
+# The Python module (python/, pybind11), tests/python with pytest (~10 s): scm.run_scene against
+# summary.json, the command line and 1 vs 2 threads, its errors; scm.sweep on a LocalCluster.
 if(TARGET scm_python)
-  add_test(NAME python.run_scene
+  add_test(NAME python.pytest
     COMMAND ${SCM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python.run_scene PROPERTIES TIMEOUT 600
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SCM_SOURCE_DIR=${PROJECT_SOURCE_DIR};SCM_CLI=$<TARGET_FILE:scm_cli>")
 endif()

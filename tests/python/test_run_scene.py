@@ -1,6 +1,6 @@
 """scm.run_scene from Python (python/): the contract of issue 11's Python module.
 
-Run by ctest (python.run_scene) with PYTHONPATH=build/python, SCM_SOURCE_DIR and SCM_CLI set:
+Run by ctest (python.pytest) with PYTHONPATH=build/python, SCM_SOURCE_DIR and SCM_CLI set:
     PYTHONPATH=build/python SCM_SOURCE_DIR=. SCM_CLI=build/scm python3 -m pytest -q tests/python
 Every output goes into pytest's temporary folders.
 """
