@@ -36,6 +36,7 @@ find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(GDAL CONFIG REQUIRED)
 # FFTW has no CMake package in Debian 12: pkg-config's imported target (deposition's convolution).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)

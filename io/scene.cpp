@@ -8,6 +8,7 @@
 #include "engine/errors.hpp"
 #include "engine/mesh_generators.hpp"
 #include "io/dem.hpp"
+#include "io/dem_gdal.hpp"
 #include "io/mesh_import.hpp"
 
 namespace scm::io {
@@ -149,7 +150,7 @@ void readTerrain(const JsonNode& t, Model& m) {
     return;
   }
   const JsonNode b = t.child("base");
-  const std::string type = b.choice("type", {"flat", "esri_ascii", "png16", "rolling"}, "flat");
+  const std::string type = b.choice("type", {"flat", "esri_ascii", "png16", "rolling", "gdal"}, "flat");
   if (type == "flat") {
     m.base = BaseSurface::flat(b.number("z", 0.0));
   } else if (type == "rolling") {
@@ -169,6 +170,22 @@ void readTerrain(const JsonNode& t, Model& m) {
     o.components = b.integer("components", 4, 1, 64);
     o.seed = std::uint64_t(b.integer("seed", 1, 0, 1 << 30));
     m.base = BaseSurface::dem(makeRollingDem(o));
+  } else if (type == "gdal") {
+    // Any raster GDAL reads, with its georeferencing (docs/scenes.md "Base surface").
+    GdalDemOptions o;
+    o.band = int(b.integer("band", 1, 1, 1 << 16));
+    if (b.has("window")) {
+      const auto w = b.numbers("window", 4, 4);
+      o.window = std::array<double, 4>{w[0], w[1], w[2], w[3]};
+    }
+    if (b.has("offset")) {
+      const auto off = b.numbers("offset", 2, 2);
+      o.offset = {off[0], off[1]};
+    }
+    o.zOffset = b.number("z_offset", 0.0);
+    o.zScale = b.positive("z_scale", 1.0);
+    o.finestCell = m.grid.spacing;  // finer rasters are averaged to about the soil grid
+    m.base = BaseSurface::dem(readGdalDem(resolve(b.file, b.string("file")), o));
   } else if (type == "esri_ascii") {
     m.base = BaseSurface::dem(readEsriAscii(resolve(b.file, b.string("file"))));
   } else {

@@ -11,7 +11,8 @@ packages=(g++ cmake ninja-build pkg-config
   libbenchmark-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev libcli11-dev libpng-dev libfftw3-dev
   libopenvdb-tools python3-matplotlib
-  python3-dev pybind11-dev python3-pytest python3-distributed)
+  python3-dev pybind11-dev python3-pytest python3-distributed
+  libgdal-dev gdal-bin)
 
 missing=()
 for p in "${packages[@]}"; do

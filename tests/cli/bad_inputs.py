@@ -298,6 +298,17 @@ def build():
     dem("esri_header_twice", asc, esri(extra="cellsize 0.5\n"), ["d.asc", "twice"])
     dem("esri_unknown_header", asc, esri(extra="bananas 3\n"), ["d.asc"])
     dem("esri_directory", {"type": "esri_ascii", "file": "."}, None, ["not a regular file"])
+    gdal = {"type": "gdal", "file": "d.asc"}  # GDAL reads ESRI ASCII too (io/dem_gdal.cpp)
+    dem("gdal_missing", gdal, None, ["d.asc", "file not found"])
+    dem("gdal_garbage", dict(gdal, file="d.tif"), b"II*\0 not a tiff", ["d.tif", "GDAL cannot open"], "d.tif")
+    dem("gdal_nodata", gdal, esri(values="-9999 " + " ".join(["0.1"] * 8), extra="NODATA_value -9999\n"),
+        ["d.asc", "row 1 col 1", "NODATA"])
+    dem("gdal_band", dict(gdal, band=3), esri(), ["d.asc", "field 'band' = 3"])
+    dem("gdal_window_outside", dict(gdal, window=[100, 100, 200, 200]), esri(), ["d.asc", "field 'window'"])
+    dem("gdal_window_inverted", dict(gdal, window=[1, 0, 0, 1]), esri(), ["d.asc", "xmin < xmax"])
+    dem("gdal_z_scale_zero", dict(gdal, z_scale=0), esri(), ["'terrain.base.z_scale'"])
+    dem("gdal_unknown_key", dict(gdal, ofset=[0, 0]), esri(), ["'terrain.base.ofset'", "did you mean 'offset'"])
+    dem("gdal_height_huge", dict(gdal, z_offset=2e5), esri(), ["d.asc", "1e5"])
     png = {"type": "png16", "file": "d.png", "cell": 0.5, "z_range": [0, 1]}
     dem("png_missing", png, None, ["d.png", "not found"], "d.png")
     dem("png_not_png", png, b"hello", ["d.png", "not a PNG"], "d.png")

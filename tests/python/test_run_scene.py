@@ -89,3 +89,27 @@ def test_a_missing_scene_and_bad_arguments_are_refused(tmp_path):
 
 def test_run_error_is_an_input_error():
     assert issubclass(scm.RunError, scm.InputError) and issubclass(scm.InputError, ValueError)
+
+
+def test_the_geotiff_scene_climbs_its_ridge(tmp_path):
+    """datasets/scenes/wheel-on-geotiff.json: the rig's axle rises over the GeoTIFF's ridge by
+    what the raster says (scripts/make_geotiff.py's formula at the axle's x, y = 0)."""
+    import csv
+    import math
+    out = tmp_path / "geotiff"
+    summary = scm.run_scene(os.path.join(SCENES, "wheel-on-geotiff.json"), str(out))
+    assert summary["scenario"] == "wheel_rig"
+    rows = list(csv.DictReader(open(out / "rig_series.csv")))
+
+    def axle_z(x):
+        return min(rows, key=lambda r: abs(float(r["x_m"]) - x))
+
+    def ground(x):
+        return 0.06 * math.exp(-((x - 0.3) / 0.25) ** 2) + 0.005 * math.sin(2 * math.pi * x / 0.35)
+
+    a, b = axle_z(-0.3), axle_z(0.3)
+    rise = float(b["z_m"]) - float(a["z_m"])
+    expected = ground(float(b["x_m"])) - ground(float(a["x_m"]))
+    sinkage_change = float(b["sinkage_m"]) - float(a["sinkage_m"])  # sinkage is below the local base
+    assert rise == pytest.approx(expected - sinkage_change, abs=2e-3)
+    assert expected > 0.04

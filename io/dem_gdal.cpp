@@ -1,0 +1,138 @@
+#include "io/dem_gdal.hpp"
+
+#include <cpl_error.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "engine/errors.hpp"
+
+namespace scm::io {
+
+namespace {
+
+constexpr double kMaxHeight = 1e5;  // [m], as the other DEM readers
+
+// GDAL reports through CPLError; while scm reads, its messages are kept (not printed) and the
+// last one goes into scm's own error.
+struct QuietGdal {
+  QuietGdal() {
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    CPLErrorReset();
+  }
+  ~QuietGdal() { CPLPopErrorHandler(); }
+  static std::string last() {
+    const char* m = CPLGetLastErrorMsg();
+    return m && *m ? std::string(": ") + m : std::string();
+  }
+};
+
+}  // namespace
+
+scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& opt) {
+  static std::once_flag registered;
+  std::call_once(registered, [] { GDALAllRegister(); });
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throwInput(path, "file", path, "file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, "file", path, "not a regular file");
+  const QuietGdal quiet;
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::FromHandle(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  if (!ds) throwInput(path, "file", path, "GDAL cannot open it as a raster" + QuietGdal::last());
+  if (opt.band < 1 || opt.band > ds->GetRasterCount())
+    throwInput(path, "band", std::to_string(opt.band),
+               "the raster has " + std::to_string(ds->GetRasterCount()) + " band(s)");
+  const int W = ds->GetRasterXSize(), H = ds->GetRasterYSize();
+  double gt[6] = {0, 1, 0, 0, 0, -1};
+  const bool georeferenced = ds->GetGeoTransform(gt) == CE_None;
+  if (!georeferenced)  // GDAL's default: pixel (col, row) at (col, -row); row 0 north
+    gt[0] = 0, gt[1] = 1, gt[2] = 0, gt[3] = double(H), gt[4] = 0, gt[5] = -1;
+  if (gt[2] != 0.0 || gt[4] != 0.0)
+    throwInput(path, "geotransform", formatValue(gt[2]) + ", " + formatValue(gt[4]),
+               "rotated or sheared rasters are not supported (gdalwarp to a north-up grid)");
+  const double cell = std::abs(gt[1]);
+  if (!(cell > 0) || !std::isfinite(cell) || std::abs(std::abs(gt[5]) - cell) > 1e-6 * cell)
+    throwInput(path, "pixel size", formatValue(gt[1]) + " x " + formatValue(gt[5]),
+               "pixels must be square (gdalwarp -tr to resample)");
+  if (const OGRSpatialReference* srs = ds->GetSpatialRef()) {
+    if (srs->IsGeographic())
+      throwInput(path, "crs", srs->GetName() ? srs->GetName() : "geographic",
+                 "a geographic CRS (degrees): reproject to a projected CRS in metres (gdalwarp -t_srs)");
+    const double unit = srs->GetLinearUnits();
+    if (srs->IsProjected() && std::abs(unit - 1.0) > 1e-9)
+      throwInput(path, "crs", formatValue(unit) + " m per unit", "linear units must be metres");
+  }
+  // Pixel centres: x(col) = gt0 + (col + 1/2) gt1, y(row) = gt3 + (row + 1/2) gt5.
+  int c0 = 0, c1 = W - 1, r0 = 0, r1 = H - 1;
+  if (opt.window) {
+    const auto& w = *opt.window;
+    if (!(w[0] < w[2]) || !(w[1] < w[3]))
+      throwInput(path, "window", formatValue(w[0]) + ", " + formatValue(w[1]) + ", " + formatValue(w[2]) + ", " +
+                     formatValue(w[3]), "expected xmin < xmax and ymin < ymax");
+    auto cols = [&](double x) { return (x - gt[0]) / gt[1] - 0.5; };
+    auto rows = [&](double y) { return (y - gt[3]) / gt[5] - 0.5; };
+    const double ca = cols(w[0]), cb = cols(w[2]), ra = rows(w[1]), rb = rows(w[3]);
+    c0 = std::max(0, int(std::ceil(std::min(ca, cb)))), c1 = std::min(W - 1, int(std::floor(std::max(ca, cb))));
+    r0 = std::max(0, int(std::ceil(std::min(ra, rb)))), r1 = std::min(H - 1, int(std::floor(std::max(ra, rb))));
+    if (c1 - c0 < 1 || r1 - r0 < 1)
+      throwInput(path, "window", formatValue(w[0]) + ", " + formatValue(w[1]) + ", " + formatValue(w[2]) + ", " +
+                     formatValue(w[3]), "holds fewer than 2 x 2 of the raster's pixel centres");
+  }
+  const int wc = c1 - c0 + 1, wr = r1 - r0 + 1;
+  if (wc < 2 || wr < 2) throwInput(path, "size", std::to_string(W) + " x " + std::to_string(H), "needs >= 2 x 2 pixels");
+  // A raster much finer than the soil grid is averaged down: bilinear sampling of every node
+  // would otherwise alias it, and it would cost memory for detail the grid cannot hold.
+  int factor = 1;
+  if (opt.finestCell > 0 && cell < opt.finestCell) factor = std::max(1, int(std::floor(opt.finestCell / cell)));
+  const int bc = std::max(2, wc / factor), br = std::max(2, wr / factor);
+  if (double(bc) * double(br) > 4e8)
+    throwInput(path, "size", std::to_string(bc) + " x " + std::to_string(br) + " samples",
+               "more than 4e8 samples: read a window of it");
+  std::vector<double> buf(std::size_t(bc) * std::size_t(br));
+  GDALRasterIOExtraArg extra;
+  INIT_RASTERIO_EXTRA_ARG(extra);
+  extra.eResampleAlg = factor > 1 ? GRIORA_Average : GRIORA_NearestNeighbour;
+  GDALRasterBand* band = ds->GetRasterBand(opt.band);
+  if (band->RasterIO(GF_Read, c0, r0, wc, wr, buf.data(), bc, br, GDT_Float64, 0, 0, &extra) != CE_None)
+    throwInput(path, "band " + std::to_string(opt.band), path, "GDAL cannot read the pixels" + QuietGdal::last());
+  int hasNoData = 0;
+  const double noData = band->GetNoDataValue(&hasNoData);
+  // The buffer's sample spacing along each axis (equal for square pixels unless bc, br round).
+  const double sx = gt[1] * double(wc) / double(bc), sy = gt[5] * double(wr) / double(br);
+  scm::ElevationGrid g;
+  g.nx = bc, g.ny = br;
+  g.cell = std::abs(sx);
+  if (std::abs(std::abs(sy) - g.cell) > 1e-6 * g.cell)
+    throwInput(path, "window", std::to_string(wc) + " x " + std::to_string(wr) + " pixels",
+               "averaging by " + std::to_string(factor) + " leaves unequal x and y spacing; choose a window "
+               "whose sides are multiples of it");
+  // The buffer's sample (i, row) centre; ElevationGrid's j runs south to north.
+  const double xLeft = gt[0] + double(c0) * gt[1] + 0.5 * sx;
+  const double yTop = gt[3] + double(r0) * gt[5] + 0.5 * sy;
+  const bool northUp = gt[5] < 0, eastRight = gt[1] > 0;
+  g.x0 = (eastRight ? xLeft : xLeft + double(bc - 1) * sx) + opt.offset[0];
+  g.y0 = (northUp ? yTop + double(br - 1) * sy : yTop) + opt.offset[1];
+  g.z.resize(buf.size());
+  for (int row = 0; row < br; ++row)
+    for (int col = 0; col < bc; ++col) {
+      const double v = buf[std::size_t(row) * std::size_t(bc) + std::size_t(col)];
+      const std::string where = "row " + std::to_string(r0 + row * factor + 1) + " col " +
+                                std::to_string(c0 + col * factor + 1);
+      if (hasNoData && (v == noData || (std::isnan(noData) && std::isnan(v))))
+        throwInput(path, where, formatValue(v), "NODATA in the base surface (fill it, or read a window without it)");
+      const double z = v * opt.zScale + opt.zOffset;
+      if (!(std::abs(z) <= kMaxHeight))
+        throwInput(path, where, formatValue(v), "height must be finite and within +-1e5 m after z_scale and z_offset");
+      const int i = eastRight ? col : bc - 1 - col, j = northUp ? br - 1 - row : row;
+      g.z[std::size_t(j) * std::size_t(bc) + std::size_t(i)] = z;
+    }
+  return g;
+}
+
+}  // namespace scm::io
