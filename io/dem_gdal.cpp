@@ -19,6 +19,18 @@ namespace {
 
 constexpr double kMaxHeight = 1e5;  // [m], as the other DEM readers
 
+// The elevation formats scm lets GDAL open (GDAL has ~150 raster drivers): GeoTIFF, ESRI ASCII
+// and BIL, PDS 3/4 and ISIS 2/3 (planetary DTMs: HiRISE, CTX, LOLA), ERDAS IMG, ENVI, USGS DEM,
+// SRTM HGT, Surfer grids, netCDF, PNG. Not VRT, whose XML can point at any file.
+const char* const kDrivers[] = {"GTiff", "AAIGrid", "EHdr", "PDS", "PDS4", "ISIS2", "ISIS3", "HFA", "ENVI",
+                                "USGSDEM", "SRTMHGT", "GSAG", "GSBG", "GS7BG", "netCDF", "PNG", nullptr};
+
+std::string driverList() {
+  std::string s;
+  for (const char* const* d = kDrivers; *d; ++d) s += (s.empty() ? "" : ", ") + std::string(*d);
+  return s;
+}
+
 // GDAL reports through CPLError; while scm reads, its messages are kept (not printed) and the
 // last one goes into scm's own error.
 struct QuietGdal {
@@ -42,9 +54,11 @@ scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& op
   if (!std::filesystem::exists(path, ec)) throwInput(path, "file", path, "file not found");
   if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, "file", path, "not a regular file");
   const QuietGdal quiet;
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::FromHandle(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
-  if (!ds) throwInput(path, "file", path, "GDAL cannot open it as a raster" + QuietGdal::last());
+  std::unique_ptr<GDALDataset> ds(GDALDataset::FromHandle(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDrivers, nullptr, nullptr)));
+  if (!ds)
+    throwInput(path, "file", path,
+               "GDAL cannot open it as a raster of the formats scm reads (" + driverList() + ")" + QuietGdal::last());
   if (opt.band < 1 || opt.band > ds->GetRasterCount())
     throwInput(path, "band", std::to_string(opt.band),
                "the raster has " + std::to_string(ds->GetRasterCount()) + " band(s)");

@@ -137,6 +137,13 @@ TEST(DemGdal, RefusesHolesDegreesBadWindowsAndNonRasters) {
   const std::string junk = writeFile(tmp.file("junk.tif"), "not a raster at all");
   e = inputErrorOf([&] { scm::io::readGdalDem(junk, {}); });
   EXPECT_TRUE(contains(e, "junk.tif") && contains(e, "GDAL cannot open it")) << e;
+  // A VRT could point anywhere: its driver is not among those offered.
+  const std::string vrt = writeFile(tmp.file("g.vrt"), "<VRTDataset rasterXSize=\"6\" rasterYSize=\"5\"><VRTRasterBand "
+                                    "dataType=\"Float64\" band=\"1\"><SimpleSource><SourceFilename>" + ok +
+                                    "</SourceFilename></SimpleSource></VRTRasterBand></VRTDataset>");
+  EXPECT_NO_THROW(scm::io::readGdalDem(ok, {}));
+  e = inputErrorOf([&] { scm::io::readGdalDem(vrt, {}); });
+  EXPECT_TRUE(contains(e, "g.vrt") && contains(e, "formats scm reads")) << e;
   e = inputErrorOf([&] { scm::io::readGdalDem(tmp.file("none.tif"), {}); });
   EXPECT_TRUE(contains(e, "none.tif")) << e;
 }
