@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Draws the single-wheel comparison with Wong-Reece (docs/model.md) from the CSV that the test
-WongReece.ShareSignRiseAndLevellingWithScm writes (wong_reece.csv in its working directory):
+WongReece.ShareSignRiseAndLevellingWithScm writes (into the file SCM_WONG_REECE_CSV names):
 drawbar pull and driving torque against slip for scm and Wong-Reece, and both with their
 differences swapped out (W-R with the stress peak at the bottom and ground-fixed j; scm without
 deposition and bulldozing). Usage: plot_wong_reece.py CSV PNG"""

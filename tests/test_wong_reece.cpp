@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 
@@ -102,9 +103,10 @@ TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
                 noDeposit[k].torque, 1e3 * noDeposit[k].sinkage, noBulldozing[k].drawbarPull, noBulldozing[k].torque,
                 1e3 * noBulldozing[k].sinkage);
   }
-  // The series for scripts/plot_wong_reece.py, in the working directory (build/tests under ctest).
-  {
-    std::ofstream csv("wong_reece.csv");
+  // The series for scripts/plot_wong_reece.py, into the file SCM_WONG_REECE_CSV names (not
+  // written when it is unset: a test writes nothing outside its temporary folders).
+  if (const char* csvPath = std::getenv("SCM_WONG_REECE_CSV")) {
+    std::ofstream csv(csvPath);
     csv << "slip,scm_pull_N,scm_torque_Nm,scm_sinkage_m,wr_pull_N,wr_torque_Nm,wr_sinkage_m,"
            "wr_peak_at_bottom_ground_j_pull_N,wr_peak_at_bottom_ground_j_torque_Nm,"
            "scm_no_deposition_no_bulldozing_pull_N,scm_no_deposition_no_bulldozing_torque_Nm\n";
