@@ -1,0 +1,128 @@
+#include <cmath>
+#include <utility>
+
+#include "engine/errors.hpp"
+#include "engine/height_field.hpp"
+#include "engine/step.hpp"
+#include "engine/world.hpp"
+#include "io/dem_gdal.hpp"
+#include "io/mesh_import.hpp"
+#include "io/soil_json.hpp"
+#include "io/terrain_vdb.hpp"
+#include "scm/scm.hpp"
+
+namespace scm {
+
+Simulation::Simulation(const Soil& soil, const TerrainOptions& t, const ModelOptions& options)
+    : model_(std::make_unique<Model>()), world_(std::make_unique<World>()) {
+  validateSoil(soil, "Simulation", "soil.");
+  for (int k = 0; k < 2; ++k)
+    if (!(t.size[std::size_t(k)] > 0) || !std::isfinite(t.size[std::size_t(k)]))
+      throwInput("Simulation", "terrain.size[" + std::to_string(k) + "]", formatValue(t.size[std::size_t(k)]),
+                 "must be a finite length > 0 m");
+  if (!(t.spacing > 0) || !std::isfinite(t.spacing))
+    throwInput("Simulation", "terrain.spacing", formatValue(t.spacing), "must be a finite length > 0 m");
+  Model& m = *model_;
+  m.soil = soil;
+  m.options = options;
+  m.grid.spacing = t.spacing;
+  m.grid.nx = std::int64_t(std::floor(t.size[0] / t.spacing + 1e-9)) + 1;  // as the scene reader counts
+  m.grid.ny = std::int64_t(std::floor(t.size[1] / t.spacing + 1e-9)) + 1;
+  m.grid.x0 = t.origin[0];
+  m.grid.y0 = t.origin[1];
+  validateGrid(m.grid, "Simulation");
+  if (t.dem.empty()) {
+    if (!(std::abs(t.height) <= 1e5)) throwInput("Simulation", "terrain.height", formatValue(t.height), "within +-1e5 m");
+    m.base = BaseSurface::flat(t.height);
+  } else {
+    io::GdalDemOptions o;
+    o.offset = t.demOffset;
+    o.zOffset = t.demZOffset;
+    o.finestCell = t.spacing;
+    m.base = BaseSurface::dem(io::readGdalDem(t.dem, o));
+  }
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+Soil Simulation::readSoil(const std::string& path) { return io::readSoilFile(path).soil; }
+
+TriangleMesh Simulation::readMesh(const std::string& path, double scale) {
+  io::MeshImportOptions o;
+  o.scale = scale;
+  return io::importMesh(path, o);
+}
+
+int Simulation::addBody(const std::string& name, TriangleMesh mesh, double mu, double vEps) {
+  if (!(mu >= 0) || !std::isfinite(mu)) throwInput("Simulation", "bodies['" + name + "'].mu", formatValue(mu), "must be >= 0");
+  if (!(vEps > 0) || !std::isfinite(vEps))
+    throwInput("Simulation", "bodies['" + name + "'].v_eps", formatValue(vEps), "must be > 0 m/s");
+  validateMesh(mesh, "body '" + name + "'");
+  world_->addBody(Body(name, std::move(mesh), mu, vEps));
+  world_->bodies.back().setPose(Pose{});
+  return int(world_->bodies.size()) - 1;
+}
+
+const Body& Simulation::checked(int body) const {
+  if (body < 0 || std::size_t(body) >= world_->bodies.size())
+    throwInput("Simulation", "body", std::to_string(body),
+               "no such body (" + std::to_string(world_->bodies.size()) + " added)");
+  return world_->bodies[std::size_t(body)];
+}
+
+void Simulation::setPose(int body, const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation) {
+  checked(body);
+  if (!position.allFinite() || !orientation.coeffs().allFinite() || orientation.norm() < 1e-12)
+    throwInput("Simulation", "body " + std::to_string(body) + " pose", "non-finite or zero quaternion",
+               "a pose must be finite");
+  world_->bodies[std::size_t(body)].setPose(Pose{position, orientation.normalized()});
+}
+
+void Simulation::setTwist(int body, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
+  checked(body);
+  if (!linear.allFinite() || !angular.allFinite())
+    throwInput("Simulation", "body " + std::to_string(body) + " twist", "non-finite", "a twist must be finite");
+  world_->bodies[std::size_t(body)].setTwist(Twist{linear, angular});
+}
+
+void Simulation::step(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throwInput("Simulation", "dt", formatValue(dt), "must be > 0 s");
+  scm::step(*model_, *world_, dt);
+}
+
+BodyWrench Simulation::wrench(int body) const {
+  checked(body);
+  BodyWrench r;
+  if (std::size_t(body) >= world_->contacts.size()) return r;  // no step yet
+  const BodyContact& c = world_->contacts[std::size_t(body)];
+  r.force = c.contact.total.force;
+  r.moment = c.contact.total.moment;
+  r.area = c.area;
+  r.maxSinkage = c.maxSinkage;
+  r.bstar = c.bstar;
+  r.footprintNodes = c.footprintNodes;
+  return r;
+}
+
+double Simulation::time() const { return world_->time; }
+
+double Simulation::height(double x, double y) const {
+  const GridSpec& g = model_->grid;
+  const double fi = (x - g.x0) / g.spacing, fj = (y - g.y0) / g.spacing;
+  if (!std::isfinite(fi) || !std::isfinite(fj)) throwInput("Simulation", "height", "non-finite x or y", "");
+  const std::int64_t i = std::int64_t(std::floor(fi)), j = std::int64_t(std::floor(fj));
+  const double a = fi - double(i), b = fj - double(j);
+  auto node = [&](std::int64_t ii, std::int64_t jj) {
+    return model_->base.height(g.x(ii), g.y(jj)) + HeightField::toMetres(world_->soil.offset(ii, jj));
+  };
+  return (1 - b) * ((1 - a) * node(i, j) + a * node(i + 1, j)) + b * ((1 - a) * node(i, j + 1) + a * node(i + 1, j + 1));
+}
+
+void Simulation::exportVdb(const std::string& path) const { io::writeTerrainVdb(path, *model_, world_->soil); }
+
+const Model& Simulation::model() const { return *model_; }
+const World& Simulation::world() const { return *world_; }
+
+}  // namespace scm
