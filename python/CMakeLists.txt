@@ -13,7 +13,7 @@ if(NOT pybind11_FOUND OR NOT Python3_FOUND)
 endif()
 pybind11_add_module(scm_python MODULE NO_EXTRAS scm_module.cpp)
 set_target_properties(scm_python PROPERTIES OUTPUT_NAME _scm LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/scm)
-target_link_libraries(scm_python PRIVATE scm_app)
+target_link_libraries(scm_python PRIVATE scm_app scm_api)
 target_compile_options(scm_python PRIVATE ${SCM_WARNINGS})
 # The pure-Python part beside the extension, copied whenever a file changes.
 file(GLOB SCM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scm/*.py)

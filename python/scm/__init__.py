@@ -8,6 +8,6 @@ run_scene runs a scene file exactly as `scm run SCENE --out DIR` does (the same 
 numbers) and returns its summary.json as a dict. Bad input raises scm.InputError (a ValueError
 whose message names the file, the field and the value); a failure mid-run raises scm.RunError.
 """
-from ._scm import InputError, RunError, run_scene
+from ._scm import InputError, RunError, Simulation, run_scene
 
-__all__ = ["InputError", "RunError", "run_scene"]
+__all__ = ["InputError", "RunError", "Simulation", "run_scene"]
