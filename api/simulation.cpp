@@ -16,21 +16,10 @@ namespace scm {
 Simulation::Simulation(const Soil& soil, const TerrainOptions& t, const ModelOptions& options)
     : model_(std::make_unique<Model>()), world_(std::make_unique<World>()) {
   validateSoil(soil, "Simulation", "soil.");
-  for (int k = 0; k < 2; ++k)
-    if (!(t.size[std::size_t(k)] > 0) || !std::isfinite(t.size[std::size_t(k)]))
-      throwInput("Simulation", "terrain.size[" + std::to_string(k) + "]", formatValue(t.size[std::size_t(k)]),
-                 "must be a finite length > 0 m");
-  if (!(t.spacing > 0) || !std::isfinite(t.spacing))
-    throwInput("Simulation", "terrain.spacing", formatValue(t.spacing), "must be a finite length > 0 m");
   Model& m = *model_;
   m.soil = soil;
   m.options = options;
-  m.grid.spacing = t.spacing;
-  m.grid.nx = std::int64_t(std::floor(t.size[0] / t.spacing + 1e-9)) + 1;  // as the scene reader counts
-  m.grid.ny = std::int64_t(std::floor(t.size[1] / t.spacing + 1e-9)) + 1;
-  m.grid.x0 = t.origin[0];
-  m.grid.y0 = t.origin[1];
-  validateGrid(m.grid, "Simulation");
+  m.grid = gridOver(t.spacing, t.size, t.origin, "Simulation");  // as the scene reader makes it
   if (t.dem.empty()) {
     if (!(std::abs(t.height) <= 1e5)) throwInput("Simulation", "terrain.height", formatValue(t.height), "within +-1e5 m");
     m.base = BaseSurface::flat(t.height);

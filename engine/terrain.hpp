@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 // The soil grid's geometry (spec §1): square spacing d, global node indices (i, j) at world
 // (x0 + i d, y0 + j d), and the undisturbed base surface. Heights live in HeightField.
 #include <cstdint>
@@ -21,6 +22,12 @@ struct GridSpec {
 };
 
 void validateGrid(const GridSpec& g, const std::string& where);
+
+// The grid with node (0, 0) at `origin` [m] covering `size` [m] at `spacing` [m]: as many whole
+// spacings as fit along each side, plus one node. Validated; errors name terrain.spacing,
+// terrain.size[k] (> 0 m and at most 2^30 spacings) or terrain.origin[k].
+GridSpec gridOver(double spacing, const std::array<double, 2>& size, const std::array<double, 2>& origin,
+                  const std::string& where);
 
 // The window of nodes covering [xlo, xhi] x [ylo, yhi] widened by `margin` nodes, clipped to
 // the terrain; nx = 0 when it misses the terrain.

@@ -27,7 +27,6 @@ namespace scm::io {
 namespace {
 
 // Base heights beyond +-100 km are no terrain (and their differences could overflow) [m].
-constexpr double kMaxHeight = 1e5;
 
 
 // --- ESRI ASCII ------------------------------------------------------------------------------
@@ -245,7 +244,7 @@ scm::ElevationGrid readEsriAscii(const std::string& path) {
       if (!parseDouble(t, v)) throwInput(path, field(), std::string(t), "not a number");
       if (hasNodata && v == nodata)
         throwInput(path, field(), std::string(t), "NODATA cell: the base surface must be complete");
-      if (!(std::abs(v) <= kMaxHeight))
+      if (!(std::abs(v) <= kMaxDemHeight))
         throwInput(path, field(), std::string(t), "height must be finite and within +-1e5 m");
       g.z[std::size_t(j) * std::size_t(g.nx) + std::size_t(c)] = v;
     }
@@ -261,8 +260,8 @@ scm::ElevationGrid readPng16(const std::string& path, const PngDemOptions& opt) 
     throwInput(path, "cell", formatValue(opt.cell), "pixel size must be a finite number > 0 m");
   if (!std::isfinite(opt.x0)) throwInput(path, "x0", formatValue(opt.x0), "must be finite");
   if (!std::isfinite(opt.y0)) throwInput(path, "y0", formatValue(opt.y0), "must be finite");
-  if (!(std::abs(opt.zmin) <= kMaxHeight)) throwInput(path, "zmin", formatValue(opt.zmin), "must be finite and within +-1e5 m");
-  if (!(std::abs(opt.zmax) <= kMaxHeight)) throwInput(path, "zmax", formatValue(opt.zmax), "must be finite and within +-1e5 m");
+  if (!(std::abs(opt.zmin) <= kMaxDemHeight)) throwInput(path, "zmin", formatValue(opt.zmin), "must be finite and within +-1e5 m");
+  if (!(std::abs(opt.zmax) <= kMaxDemHeight)) throwInput(path, "zmax", formatValue(opt.zmax), "must be finite and within +-1e5 m");
   if (opt.zmax < opt.zmin)
     throwInput(path, "zmax", formatValue(opt.zmax), "must be >= zmin = " + formatValue(opt.zmin));
 

@@ -8,6 +8,8 @@
 
 namespace scm::io {
 
+inline constexpr double kMaxDemHeight = 1e5;  // every DEM reader's bound on heights [m]
+
 // ESRI ASCII grid (.asc). Header (keywords case-insensitive, any order): ncols, nrows,
 // xllcorner | xllcenter, yllcorner | yllcenter, cellsize [m], optional NODATA_value; then
 // nrows x ncols values [m], first row = northernmost (largest y). Samples sit at cell centres

@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "io/dem.hpp"
 
 namespace scm::io {
 
 namespace {
 
-constexpr double kMaxHeight = 1e5;  // [m], as the other DEM readers
 
 // The elevation formats scm lets GDAL open (GDAL has ~150 raster drivers): GeoTIFF, ESRI ASCII
 // and BIL, PDS 3/4 and ISIS 2/3 (planetary DTMs: HiRISE, CTX, LOLA), ERDAS IMG, ENVI, USGS DEM,
@@ -141,7 +141,7 @@ scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& op
       if (hasNoData && (v == noData || (std::isnan(noData) && std::isnan(v))))
         throwInput(path, where, formatValue(v), "NODATA in the base surface (fill it, or read a window without it)");
       const double z = v * opt.zScale + opt.zOffset;
-      if (!(std::abs(z) <= kMaxHeight))
+      if (!(std::abs(z) <= kMaxDemHeight))
         throwInput(path, where, formatValue(v), "height must be finite and within +-1e5 m after z_scale and z_offset");
       const int i = eastRight ? col : bc - 1 - col, j = northUp ? br - 1 - row : row;
       g.z[std::size_t(j) * std::size_t(bc) + std::size_t(i)] = z;

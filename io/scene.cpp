@@ -133,18 +133,10 @@ TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string
 }
 
 void readTerrain(const JsonNode& t, Model& m) {
-  m.grid.spacing = t.positive("spacing");
+  const double spacing = t.positive("spacing");
   const auto size = t.numbers("size", 2, 2);  // [m]
-  for (int k = 0; k < 2; ++k)
-    if (!(size[std::size_t(k)] > 0) || size[std::size_t(k)] / m.grid.spacing > double(1 << 30))
-      throwInput(t.file, t.field("size") + "[" + std::to_string(k) + "]", formatValue(size[std::size_t(k)]),
-                 "terrain size must be > 0 m and at most 2^30 grid spacings");
-  m.grid.nx = std::int64_t(std::floor(size[0] / m.grid.spacing + 1e-9)) + 1;
-  m.grid.ny = std::int64_t(std::floor(size[1] / m.grid.spacing + 1e-9)) + 1;
   const auto origin = t.has("origin") ? t.numbers("origin", 2, 2) : std::vector<double>{0.0, 0.0};
-  m.grid.x0 = origin[0];
-  m.grid.y0 = origin[1];
-  validateGrid(m.grid, t.file);
+  m.grid = gridOver(spacing, {size[0], size[1]}, {origin[0], origin[1]}, t.file);
   if (!t.has("base")) {
     m.base = BaseSurface::flat(0.0);
     return;

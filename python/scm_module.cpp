@@ -128,8 +128,8 @@ GDAL reads as the base surface. Per step: set_pose, set_twist, step(dt), then wr
           "with area [m^2], max_sinkage [m], bstar [m], footprint_nodes.")
       .def(
           "heights",
-          [](const scm::Simulation& s, const py::array_t<double>& x, const py::array_t<double>& y) {
-            py::array_t<double> xx = x, yy = y;
+          [](const scm::Simulation& s, const py::array_t<double, py::array::c_style | py::array::forcecast>& xx,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& yy) {
             if (xx.size() != yy.size()) throw py::value_error("heights: x and y must have the same size");
             py::array_t<double> out(xx.request().shape);
             const double *px = xx.data(), *py_ = yy.data();

@@ -44,6 +44,8 @@ def test_a_plate_from_numpy_arrays_sinks_and_leaves_its_imprint():
     z = sim.heights(xs, np.zeros_like(xs))
     assert z.shape == (2, 2)
     assert z[0, 0] == pytest.approx(-0.01, abs=1e-6) and z[0, 1] == 0.0
+    strided = xs.T[0]  # a view with a stride: read as the values it shows, [0.0, 0.02]
+    assert sim.heights(strided, np.zeros(2)) == pytest.approx([-0.01, -0.01], abs=1e-6)
     assert sim.time == pytest.approx(0.1)
 
 
@@ -60,7 +62,7 @@ def test_bad_arrays_and_calls_are_refused():
     with pytest.raises(ValueError, match="vertex index 99"):
         sim.add_body("p", v, np.where(t == 7, 99, t))
     with pytest.raises(scm.InputError, match="no such body"):
-        sim.step(0.01) or sim.set_pose(5, (0, 0, 0))
+        sim.set_pose(5, (0, 0, 0))
     with pytest.raises(scm.InputError, match="dt"):
         sim.step(-1.0)
     with pytest.raises(ValueError, match="footprint"):
