@@ -49,11 +49,12 @@ set(SCM_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 # One library per layer; dependencies point one way: kernels <- engine <- io <- api, apps.
 add_subdirectory(kernels)
 add_subdirectory(engine)
+add_subdirectory(scenarios)
 add_subdirectory(io)
 add_subdirectory(api)
 
 add_library(scm INTERFACE)
-target_link_libraries(scm INTERFACE scm_kernels scm_engine scm_io scm_api)
+target_link_libraries(scm INTERFACE scm_kernels scm_engine scm_scenarios scm_io scm_api)
 add_library(scm::scm ALIAS scm)
 
 if(SCM_BUILD_APPS)
@@ -77,11 +78,11 @@ if(SCM_FUZZ)
 endif()
 
 # --- install and export: find_package(scm) -> scm::scm ----------------------
-install(TARGETS scm scm_kernels scm_engine scm_io scm_api EXPORT scmTargets
+install(TARGETS scm scm_kernels scm_engine scm_scenarios scm_io scm_api EXPORT scmTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scm)
-foreach(layer kernels engine io)
+foreach(layer kernels engine scenarios io)
   install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scm/${layer}
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()

@@ -15,11 +15,11 @@ namespace scm {
 
 Simulation::Simulation(const Soil& soil, const TerrainOptions& t, const ModelOptions& options)
     : model_(std::make_unique<Model>()), world_(std::make_unique<World>()) {
-  validateSoil(soil, "Simulation", "soil.");
+  withSource("Simulation", "soil.", [&] { validateSoil(soil); });
   Model& m = *model_;
   m.soil = soil;
   m.options = options;
-  m.grid = gridOver(t.spacing, t.size, t.origin, "Simulation");  // as the scene reader makes it
+  m.grid = withSource("Simulation", "terrain.", [&] { return gridOver(t.spacing, t.size, t.origin); });  // as the scene reader makes it
   if (t.dem.empty()) {
     if (!(std::abs(t.height) <= 1e5)) throwInput("Simulation", "terrain.height", formatValue(t.height), "within +-1e5 m");
     m.base = BaseSurface::flat(t.height);
@@ -49,12 +49,10 @@ int Simulation::addBody(const std::string& name, TriangleMesh mesh, double mu, d
   if (!(vEps > 0) || !std::isfinite(vEps))
     throwInput("Simulation", "bodies['" + name + "'].v_eps", formatValue(vEps), "must be > 0 m/s");
   validateMesh(mesh, "body '" + name + "'");
-  world_->addBody(Body(name, std::move(mesh), mu, vEps));
-  world_->bodies.back().setPose(Pose{});
-  return int(world_->bodies.size()) - 1;
+  return int(scm::addBody(*model_, *world_, BodyModel(name, std::move(mesh), mu, vEps)));
 }
 
-const Body& Simulation::checked(int body) const {
+const BodyState& Simulation::checked(int body) const {
   if (body < 0 || std::size_t(body) >= world_->bodies.size())
     throwInput("Simulation", "body", std::to_string(body),
                "no such body (" + std::to_string(world_->bodies.size()) + " added)");
@@ -104,12 +102,12 @@ double Simulation::height(double x, double y) const {
   const std::int64_t i = std::int64_t(std::floor(fi)), j = std::int64_t(std::floor(fj));
   const double a = fi - double(i), b = fj - double(j);
   auto node = [&](std::int64_t ii, std::int64_t jj) {
-    return model_->base.height(g.x(ii), g.y(jj)) + HeightField::toMetres(world_->soil.offset(ii, jj));
+    return model_->base.height(g.x(ii), g.y(jj)) + HeightField::toMetres(world_->terrain.offset(ii, jj));
   };
   return (1 - b) * ((1 - a) * node(i, j) + a * node(i + 1, j)) + b * ((1 - a) * node(i, j + 1) + a * node(i + 1, j + 1));
 }
 
-void Simulation::exportVdb(const std::string& path) const { io::writeTerrainVdb(path, *model_, world_->soil); }
+void Simulation::exportVdb(const std::string& path) const { io::writeTerrainVdb(path, *model_, world_->terrain); }
 
 const Model& Simulation::model() const { return *model_; }
 const World& Simulation::world() const { return *world_; }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/bekker.hpp"
+
 namespace scm::app {
 
 double bekkerExactSinkage(const Soil& s, double W, double r, double b, double plate) {
@@ -12,9 +14,9 @@ double bekkerExactSinkage(const Soil& s, double W, double r, double b, double pl
     double sum = 0.0;
     for (int k = 0; k < n; ++k) {
       const double x = (k + 0.5) * xf / n;
-      sum += std::pow(std::max(0.0, z0 - (r - std::sqrt(r * r - x * x))), s.n);
+      sum += kernels::bekkerPressure(1.0, z0 - (r - std::sqrt(r * r - x * x)), s.n);  // z^n: eq (1) per unit modulus
     }
-    return b * (s.kc / plate + s.kphi) * sum * xf / n;
+    return b * kernels::bekkerModulus(s.kc, s.kphi, plate) * sum * xf / n;
   };
   double lo = 0.0, hi = r;
   for (int it = 0; it < 100; ++it) {

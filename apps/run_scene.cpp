@@ -17,10 +17,10 @@
 #include "apps/references.hpp"
 #include "apps/trust.hpp"
 #include "apps/work_estimate.hpp"
-#include "engine/bevameter.hpp"
+#include "scenarios/bevameter.hpp"
 #include "engine/errors.hpp"
-#include "engine/press.hpp"
-#include "engine/slip_sweep.hpp"
+#include "scenarios/prescribed.hpp"
+#include "scenarios/slip_sweep.hpp"
 #include "engine/timing.hpp"
 #include "io/output_folder.hpp"
 #include "io/outputs.hpp"
@@ -89,7 +89,7 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   const auto t0 = std::chrono::steady_clock::now();
-  const scm::io::SceneSpec scene = scm::io::readScene(scenePath, force);
+  scm::io::SceneSpec scene = scm::io::readScene(scenePath, force);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "scm: warning: %s\n", w.c_str());
   // Bounds up front: what cannot fit is refused, what only runs long needs --force.
   const std::string slow = checkWork(scene, estimateWork(scene), force);
@@ -158,21 +158,21 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
       erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
       erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
       runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
-      t["touched_nodes"] = world.soil.touchedNodes();
-      t["bytes"] = world.soil.memoryBytes();
-      touchedNodes += world.soil.touchedNodes();
-      terrainBytes += world.soil.memoryBytes();
+      t["touched_nodes"] = world.terrain.touchedNodes();
+      t["bytes"] = world.terrain.memoryBytes();
+      touchedNodes += world.terrain.touchedNodes();
+      terrainBytes += world.terrain.memoryBytes();
       const scm::StageClock clock(timing.stages.output);
       if (scene.vdb) {
         scm::io::TerrainVdbOptions o;
         o.levelSet = scene.levelSet;
         scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
-                                 world.soil, o);
+                                 world.terrain, o);
         t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
       }
       if (scene.png) {
         scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
-                                 world.soil);
+                                 world.terrain);
         t["png"] = "terrain_" + std::string(tag) + ".png";
       }
       terrains[c] = t;
@@ -238,7 +238,7 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
     scm::World world;
     std::vector<scm::Trajectory> paths;
     for (const auto& b : scene.bodies) {
-      world.addBody(scm::Body(b.name, b.mesh, b.mu, b.vEps));
+      scm::addBody(scene.model, world, scm::BodyModel(b.name, b.mesh, b.mu, b.vEps));
       world.bodies.back().setPose(b.pose);
       world.bodies.back().setTwist(b.twist);
       paths.push_back(b.path);
@@ -251,20 +251,20 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
       if (scene.vdb) {
         scm::io::TerrainVdbOptions o;
         o.levelSet = scene.levelSet;
-        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.soil, o);
+        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.terrain, o);
         s["vdb"] = "terrain_" + tag + ".vdb";
       }
       if (scene.png) {
-        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.soil);
+        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.terrain);
         s["png"] = "terrain_" + tag + ".png";
       }
       snapshots.push_back(s);
     };
     std::size_t nextSnapshot = 0;
     std::vector<std::string> names;
-    for (const auto& b : world.bodies) names.push_back(b.name());
-    scm::io::PressSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
-    const scm::PressResult r = scm::runPress(
+    for (const auto& b : scene.model.bodies) names.push_back(b.name());
+    scm::io::PrescribedSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
+    const scm::PrescribedResult r = scm::runPrescribed(
         scene.model, world, paths, scene.dt, scene.steps,
         [&](std::size_t k, double t) {
           bar(k + 1, std::size_t(scene.steps));
@@ -274,7 +274,7 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
             snapshot(tag, t);
           }
         },
-        [&](const std::vector<scm::PressSample>& samples, int passes) {
+        [&](const std::vector<scm::PrescribedSample>& samples, int passes) {
           const scm::StageClock clock(world.timing.output);
           series.add(samples, passes);
         },
@@ -284,7 +284,7 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
     snapshot("final", world.time);
     {
       const scm::StageClock clock(world.timing.output);
-      summary = scm::io::writePressOutputs(out, scene, r, series, world);
+      summary = scm::io::writePrescribedOutputs(out, scene, r, series, world);
     }
     timing.steps = world.steps;
     timing.simulatedSeconds = world.time;

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/slip_sweep.hpp"
+#include "scenarios/slip_sweep.hpp"
 #include "io/scene.hpp"
 
 namespace scm::app {

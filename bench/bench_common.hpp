@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "engine/body.hpp"
+#include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
 #include "engine/step.hpp"
@@ -55,7 +55,7 @@ inline Soil drySand() {
   return s;
 }
 
-// DLR soil simulant D (datasets/soils/dlr-d.json, docs/model.md §9), K the spec's default 0.01 m.
+// DLR soil simulant D (datasets/soils/dlr-d.json, docs/model.md §9), K the default 0.01 m.
 inline Soil dlrD() {
   Soil s;
   s.name = "DLR-D";
@@ -80,8 +80,8 @@ inline Model flatModel(double d, double reach, kernels::FootprintMethod method) 
   m.options.footprint = method;
   // As in the bevameter scene: displacement only (deposition and erosion are switched off
   // there and cost nothing; bench_erosion measures them).
-  m.options.soil.deposition = false;
-  m.options.soil.erosion = false;
+  m.options.deformation.deposition = false;
+  m.options.deformation.erosion = false;
   const std::int64_t half = std::int64_t(std::ceil(reach / d)) + 8;
   m.grid.spacing = d;
   m.grid.nx = m.grid.ny = 2 * half + 1;

@@ -22,7 +22,7 @@ struct WheelContact {
   explicit WheelContact(std::int64_t kNodes) {
     const double d = kNodes >= 100 ? 0.0004 : 0.00125;
     model = flatModel(d, 0.2, kernels::FootprintMethod::Rays);
-    world.addBody(Body("wheel", wheelMesh(0.005), 0.5, 0.005));
+    addBody(model, world, BodyModel("wheel", wheelMesh(0.005), 0.5, 0.005));
     world.bodies[0].setPose(wheelPose(0.02));
     // Rolling along +x at 0.1 m/s with 20 % slip: friction and bulldozing are both active.
     Twist tw;
@@ -31,7 +31,7 @@ struct WheelContact {
     world.bodies[0].setTwist(tw);
     scm::detectFootprint(model, world, 0);
     scm::contactForces(model, world, 0);  // patches, centrality and buffers
-    soil = contactSoil(model.soil, world.bodies[0].mu(), world.bodies[0].vEps());
+    soil = contactSoil(model.soil, model.bodies[0].mu(), model.bodies[0].vEps());
     motion.reference = world.bodies[0].pose().position;
     motion.velocity = tw.linear;
     motion.omega = tw.angular;

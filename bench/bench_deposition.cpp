@@ -1,4 +1,4 @@
-// Deposition (spec §6, (8)-(11)): a disc footprint's displaced soil spread over its border
+// Deposition (docs/equations.md §6, (8)-(11)): a disc footprint's displaced soil spread over its border
 // ring, against the footprint's size, by direct sums and by FFT.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Erosion (spec §6, (12)-(13)) as the engine runs it -- gather the region from the sparse
+// Erosion (docs/equations.md §6, (12)-(13)) as the engine runs it -- gather the region from the sparse
 // VDB tree, relax it in dense Jacobi passes, write back the changed nodes -- against the
 // same passes on a dense array that is already in memory; and a wheel-rut step with the
 // deformation parts switched on and off (a switched-off part must cost nothing).
@@ -10,8 +10,8 @@
 #include <random>
 
 #include "bench_common.hpp"
-#include "engine/press.hpp"
-#include "engine/rig.hpp"
+#include "scenarios/prescribed.hpp"
+#include "scenarios/rig.hpp"
 #include "engine/step.hpp"
 #include "io/scene.hpp"
 #include "kernels/erosion.hpp"
@@ -95,14 +95,14 @@ void BM_ErosionSparse(benchmark::State& state) {
 void BM_WheelRutStep(benchmark::State& state) {
   auto limit = threadLimit(state.range(1));
   Model m = flatModel(0.005, 0.8, kernels::FootprintMethod::Subcell);
-  m.options.soil.deposition = state.range(0) >= 1;
-  m.options.soil.erosion = state.range(0) >= 2;
+  m.options.deformation.deposition = state.range(0) >= 1;
+  m.options.deformation.erosion = state.range(0) >= 2;
   World w;
-  w.addBody(Body("wheel", wheelMesh(0.005), 0.46, 0.005));
+  addBody(m, w, BodyModel("wheel", wheelMesh(0.005), 0.46, 0.005));
   Pose p;
   p.position = {-0.5, 0, 0.15};
   const Trajectory path = Trajectory::lowered(p, {0.1, 0, 0}, {0, drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05);
-  runPress(m, w, {path}, 0.01, 100);
+  runPrescribed(m, w, {path}, 0.01, 100);
   for (auto _ : state) {
     const double t = w.time + 0.01;
     w.bodies[0].setPose(path.pose(t));
@@ -150,12 +150,13 @@ void BM_ErosionScene(benchmark::State& state) {
   double pull = 0.0, sinkage = 0.0, steady = 0.0, moved = 0.0, tiles = 0.0, sweeps = 0.0;
   StageTimes times;
   const OtherLoad other;
+  Model m = scene.model;
+  m.bodies.emplace_back("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps);
   for (auto _ : state) {
-    World w;
-    w.addBody(Body("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps));
+    World w = makeWorld(m);
     RigSpec rig = scene.rig;
     rig.slip = scene.slips[0];
-    RigRun run(scene.model, w, rig, scene.dt);
+    RigRun run(m, w, rig, scene.dt);
     passes.clear();
     capped = 0;
     pull = sinkage = steady = tiles = sweeps = 0.0;
@@ -199,16 +200,17 @@ void BM_ErosionScene(benchmark::State& state) {
 void BM_ErosionRig(benchmark::State& state) {
   auto limit = threadLimit(state.range(1));
   const io::SceneSpec scene = wheelScene(state.range(0));
-  Model rest = scene.model;
-  rest.options.soil.erosion = false;
+  Model m = scene.model;
   World w;
-  w.addBody(Body("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps));
+  addBody(m, w, BodyModel("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps));
+  Model rest = m;
+  rest.options.deformation.erosion = false;
   RigSpec rig = scene.rig;
   rig.slip = scene.slips[0];
   RigRun run(rest, w, rig, scene.dt);
   for (int k = 0; k < 2000; ++k) {
     run.step();
-    erodeSoil(scene.model, w);
+    erodeSoil(m, w);
   }
   double passes = 0, capped = 0, moved = 0, tiles = 0, sweeps = 0, visits = 0;
   const OtherLoad other;
@@ -216,7 +218,7 @@ void BM_ErosionRig(benchmark::State& state) {
     state.PauseTiming();
     run.step();
     state.ResumeTiming();
-    erodeSoil(scene.model, w);
+    erodeSoil(m, w);
     passes += w.erosion.iterations;
     capped += w.erosion.converged ? 0 : 1;
     moved += w.erosion.movedVolume;

@@ -27,7 +27,7 @@ std::unique_ptr<Scene> pressedScene(std::int64_t shape, double d, kernels::Footp
   auto s = std::make_unique<Scene>();
   s->model = flatModel(d, 0.2, method);
   const bool probe = shape == kProbe;
-  s->world.addBody(Body(probe ? "probe" : "wheel", probe ? probeMesh(d) : wheelMesh(d), 0.5, 0.005));
+  addBody(s->model, s->world, BodyModel(probe ? "probe" : "wheel", probe ? probeMesh(d) : wheelMesh(d), 0.5, 0.005));
   s->world.bodies[0].setPose(probe ? probePose(kPress) : wheelPose(kPress));
   return s;
 }
@@ -52,7 +52,7 @@ void BM_Footprint(benchmark::State& state) {
   if (method == kernels::FootprintMethod::Rays) state.counters["rays/s"] = rate(state, nodes);
   state.counters["win_nodes"] = nodes;
   state.counters["fp_nodes"] = double(footprintNodes(f));
-  state.counters["tris"] = double(s->world.bodies[0].mesh().triangles.size());
+  state.counters["tris"] = double(s->model.bodies[0].mesh().triangles.size());
   state.SetLabel(std::string(state.range(0) == kProbe ? "probe0.30" : "wheel") + "/" + methodLabel(method));
 }
 
@@ -62,8 +62,8 @@ void BM_NodeRays(benchmark::State& state) {
   const double d = metres(state.range(1));
   auto s = pressedScene(state.range(0), d, kernels::FootprintMethod::Rays);
   scm::detectFootprint(s->model, s->world, 0);  // window, heights
-  const Body& body = s->world.bodies[0];
-  const kernels::RayFrame frame = body.rayFrame();
+  const BodyModel& body = s->model.bodies[0];
+  const kernels::RayFrame frame = s->world.bodies[0].rayFrame();
   kernels::FootprintField& f = s->world.scratch[0].field;
   const OtherLoad other;
   for (auto _ : state) {
@@ -81,7 +81,8 @@ void BM_NodeRays(benchmark::State& state) {
 // 0.30 x 0.10 m projection (TOOLCHAIN.md's set-up), rows split over TBB as castNodeRays does.
 // The wheel has ~2k (500 segments, 1 width segment) or ~20k (720, 13) triangles.
 struct RayGrid {
-  Body wheel;
+  BodyModel wheel;
+  kernels::RayRotation upright;  // the wheel unturned
   int nx, ny;
   double g;
   float oz, tfar;
@@ -122,7 +123,7 @@ void BM_RayPackets(benchmark::State& state) {
             oy[k] = rg.y(j);
           }
           const std::size_t at = std::size_t(j) * std::size_t(rg.nx) + std::size_t(i0);
-          rc.castUp(count, ox, oy, rg.oz, rg.tfar, rg.t.data() + at, rg.prim.data() + at);
+          rc.castUp(rg.upright, count, ox, oy, rg.oz, rg.tfar, rg.t.data() + at, rg.prim.data() + at);
         }
     });
     benchmark::ClobberMemory();
@@ -145,7 +146,7 @@ void BM_RaySingle(benchmark::State& state) {
       for (int j = rows.begin(); j != rows.end(); ++j)
         for (int i = 0; i < rg.nx; ++i) {
           const std::size_t at = std::size_t(j) * std::size_t(rg.nx) + std::size_t(i);
-          rg.t[at] = rc.castUp1(rg.x(i), rg.y(j), rg.oz, rg.tfar, &rg.prim[at]);
+          rg.t[at] = rc.castUp1(rg.upright, rg.x(i), rg.y(j), rg.oz, rg.tfar, &rg.prim[at]);
         }
     });
     benchmark::ClobberMemory();

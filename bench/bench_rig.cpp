@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "bench_common.hpp"
-#include "engine/rig.hpp"
+#include "scenarios/rig.hpp"
 
 namespace scm::bench {
 namespace {
@@ -20,11 +20,11 @@ void BM_RigStep(benchmark::State& state) {
   const double reach = 4.0;  // [m] room to roll for ~6000 steps
   Model m = flatModel(d, reach, kernels::FootprintMethod::Subcell);
   m.soil = drySand();
-  m.options.soil.deposition = true;
-  m.options.soil.erosion = true;
+  m.options.deformation.deposition = true;
+  m.options.deformation.erosion = true;
   m.options.contact.frictionModel = kernels::FrictionModel::JanosiHanamoto;
   World w;
-  w.addBody(Body("wheel", wheelMesh(d), 0.53, 0.005));
+  addBody(m, w, BodyModel("wheel", wheelMesh(d), 0.53, 0.005));
   RigSpec rig;
   rig.mass = 100 / 9.81;
   rig.speed = 0.1;
@@ -54,8 +54,8 @@ void BM_RoverStep(benchmark::State& state) {
   const double reach = 4.0;  // [m] room to roll for ~6000 steps
   Model m = flatModel(d, reach, kernels::FootprintMethod::Subcell);
   m.soil = dlrD();
-  m.options.soil.deposition = true;
-  m.options.soil.erosion = true;
+  m.options.deformation.deposition = true;
+  m.options.deformation.erosion = true;
   m.options.contact.frictionModel = kernels::FrictionModel::JanosiHanamoto;
   RigSpec rig;
   rig.mass = 100;
@@ -68,7 +68,7 @@ void BM_RoverStep(benchmark::State& state) {
   rig.wheelOffsets = {{0.35, -0.3}, {0.0, -0.3}, {-0.35, -0.3}, {0.35, 0.3}, {0.0, 0.3}, {-0.35, 0.3}};
   World w;
   const TriangleMesh wheel = makeWheel(rig.radius, rig.width, 540, int(std::ceil(rig.width / d - 1e-9)));
-  for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) w.addBody(Body("wheel", wheel, std::tan(m.soil.phi), 0.005));
+  for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) addBody(m, w, BodyModel("wheel", wheel, std::tan(m.soil.phi), 0.005));
   RigRun run(m, w, rig, dt);
   RigSample last;
   // 4 s: load ramped in, 0.4 m travelled, so the middle wheels run in the front wheels' ruts.

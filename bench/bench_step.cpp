@@ -27,7 +27,7 @@ struct PressedProbe {
 
   PressedProbe(double d, kernels::FootprintMethod method) {
     model = flatModel(d, 0.3, method);  // room for the deposition and erosion around the probe
-    world.addBody(Body("probe", probeMesh(d), std::tan(model.soil.phi), 0.005));
+    addBody(model, world, BodyModel("probe", probeMesh(d), std::tan(model.soil.phi), 0.005));
     const int steps = int(std::lround(kSinkage / kIncrement));
     for (int k = 1; k < steps; ++k) {
       world.bodies[0].setPose(probePose(k * kIncrement));
@@ -36,7 +36,7 @@ struct PressedProbe {
     world.bodies[0].setPose(probePose(kSinkage));
     saved.resize(std::size_t(model.grid.nx * model.grid.ny));
     for (std::int64_t j = 0; j < model.grid.ny; ++j)
-      for (std::int64_t i = 0; i < model.grid.nx; ++i) saved[index(i, j)] = world.soil.offset(i, j);
+      for (std::int64_t i = 0; i < model.grid.nx; ++i) saved[index(i, j)] = world.terrain.offset(i, j);
   }
   std::size_t index(std::int64_t i, std::int64_t j) const { return std::size_t(j * model.grid.nx + i); }
   // Puts every terrain node back to its saved offset (only those that changed are written).
@@ -44,7 +44,7 @@ struct PressedProbe {
     for (std::int64_t j = 0; j < model.grid.ny; ++j)
       for (std::int64_t i = 0; i < model.grid.nx; ++i) {
         const std::int32_t u = saved[index(i, j)];
-        if (world.soil.offset(i, j) != u) world.soil.setOffset(i, j, u);
+        if (world.terrain.offset(i, j) != u) world.terrain.setOffset(i, j, u);
       }
   }
 };

@@ -1,4 +1,4 @@
-// The touched-soil tree (spec §1, engine/height_field.*): bytes per touched node for
+// The touched-soil tree (docs/equations.md §1, engine/height_field.*): bytes per touched node for
 // candidate OpenVDB layouts of the 2-D node grid on realistic touched sets, and the speed
 // of the two calls the step makes on it: readWindow (every body's window, every step, and
 // erosion's regions) and setOffset (every node a step changes).

@@ -1,22 +1,17 @@
 # The model, its state and the step; uses kernels, knows no file format.
 add_library(scm_engine STATIC
   base_surface.cpp
-  bevameter.cpp
-  identification.cpp
-  body.cpp
+  body_model.cpp
   errors.cpp
   height_field.cpp
   mesh.cpp
   mesh_generators.cpp
   model.cpp
-  motion.cpp
-  press.cpp
-  rig.cpp
-  slip_sweep.cpp
   stage_contact.cpp
   stage_displacement.cpp
   stage_erosion.cpp
   stage_footprint.cpp
+  stage_kinematics.cpp
   step.cpp
   soil.cpp
   terrain.cpp)

@@ -1,5 +1,5 @@
 #pragma once
-// The undisturbed base surface h0(x, y) (spec §1): a flat plane or a DEM sampled
+// The undisturbed base surface h0(x, y) (docs/equations.md §1): a flat plane or a DEM sampled
 // bilinearly. The DEM may be much coarser than the soil grid.
 #include <cstddef>
 #include <cstdint>

@@ -14,6 +14,16 @@ void throwInput(const std::string& where, const std::string& field, const std::s
   throw InputError(msg);
 }
 
+ParameterError::ParameterError(std::string p, std::string v, std::string w)
+    : InputError("parameter '" + p + "'" + (v.empty() ? std::string() : " = " + v) + ": " + w),
+      parameter(std::move(p)),
+      value(std::move(v)),
+      why(std::move(w)) {}
+
+void throwParameter(const std::string& parameter, const std::string& value, const std::string& why) {
+  throw ParameterError(parameter, value, why);
+}
+
 void throwRun(const std::string& body, double time, const std::string& why) {
   throw RunError("body '" + body + "' at t = " + formatValue(time) + " s: " + why);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Touched-node state (spec §1): the offset h - h0 of every node a body has touched, as
+// Touched-node state (docs/equations.md §1): the offset h - h0 of every node a body has touched, as
 // fixed-point integers in an OpenVDB tree, so memory follows the touched area and every
 // transfer of soil is exact. Untouched nodes read as offset 0 (h = h0).
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// A rigid contact body's surface (spec §2): a triangle mesh in the body frame [m].
+// A rigid contact body's surface (docs/equations.md §2): a triangle mesh in the body frame [m].
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>

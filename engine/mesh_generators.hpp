@@ -1,5 +1,5 @@
 #pragma once
-// Generated contact bodies (spec §2). All are closed, outward-wound meshes in the body frame.
+// Generated contact bodies (docs/equations.md §2). All are closed, outward-wound meshes in the body frame.
 #include "engine/mesh.hpp"
 
 namespace scm {

@@ -20,11 +20,28 @@ kernels::ContactSoil contactSoil(const Soil& soil, double mu, double vEps) {
   return s;
 }
 
-void World::addBody(Body b) {
-  bodies.push_back(std::move(b));
-  scratch.emplace_back();
-  contacts.emplace_back();
-  for (auto* v : {&ruts.refillOnto, &ruts.removedFromRuts, &ruts.refillStep, &ruts.removedStep}) v->push_back(0);
+namespace {
+
+void addState(const BodyModel& body, World& w) {
+  w.bodies.emplace_back();
+  kinematics(body, w.bodies.back());
+  w.scratch.emplace_back();
+  w.contacts.emplace_back();
+  for (auto* v : {&w.ruts.refillOnto, &w.ruts.removedFromRuts, &w.ruts.refillStep, &w.ruts.removedStep}) v->push_back(0);
+}
+
+}  // namespace
+
+std::size_t addBody(Model& m, World& w, BodyModel body) {
+  m.bodies.push_back(std::move(body));
+  addState(m.bodies.back(), w);
+  return w.bodies.size() - 1;
+}
+
+World makeWorld(const Model& m) {
+  World w;
+  for (const BodyModel& b : m.bodies) addState(b, w);
+  return w;
 }
 
 void RutLedger::added(std::int64_t i, std::int64_t j, std::int64_t units) {

@@ -1,7 +1,10 @@
 #pragma once
-// The immutable half of a simulation (MuJoCo's mjModel): soil, grid, base surface and the
-// switches that choose which parts of the model a scene pays for (spec §7).
+// The immutable half of a simulation (MuJoCo's mjModel): soil, grid, base surface, the
+// bodies' meshes and friction, and the switches that choose which parts of the model a scene pays for (docs/equations.md §7).
+#include <vector>
+
 #include "engine/base_surface.hpp"
+#include "engine/body_model.hpp"
 #include "engine/soil.hpp"
 #include "engine/terrain.hpp"
 #include "kernels/centrality.hpp"
@@ -10,8 +13,10 @@
 
 namespace scm {
 
-// Where displaced soil goes (spec §6). Each part is a switch: off costs nothing.
+// How the soil deforms under the bodies (docs/model.md §6): lowered to them, and where the
+// displaced soil goes. Each part is a switch: off costs nothing.
 struct DeformationOptions {
+  bool enabled = true;           // lower the soil to the body; false: a rigid terrain (forces only)
   bool deposition = true;        // eqs (8)-(11): displaced soil onto the border nodes
   int exponent = 3;              // m of cos^m alpha (1, 3 or 5)
   bool erosion = true;           // eqs (12)-(13): slopes relax to the angle of repose
@@ -27,8 +32,7 @@ struct ModelOptions {
   kernels::SubcellOptions subcell;
   kernels::Centrality centrality = kernels::Centrality::Paper;
   kernels::ContactSwitches contact;  // pressure direction, bulldozing, friction
-  bool deformation = true;           // lower the soil to the body (spec §6)
-  DeformationOptions soil;           // deposition and erosion (only with deformation)
+  DeformationOptions deformation;    // lowering, deposition and erosion
 };
 
 struct Model {
@@ -36,9 +40,10 @@ struct Model {
   GridSpec grid;
   BaseSurface base = BaseSurface::flat(0.0);
   ModelOptions options;
+  std::vector<BodyModel> bodies;  // mesh, BVH and friction of each body (World::bodies: where it is)
 };
 
-// Contact parameters of one body on this soil (spec §1: mu defaults to tan phi).
+// Contact parameters of one body on this soil (docs/equations.md §1: mu defaults to tan phi).
 kernels::ContactSoil contactSoil(const Soil& soil, double mu, double vEps);
 
 }  // namespace scm

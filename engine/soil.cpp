@@ -4,52 +4,53 @@
 #include <numbers>
 
 #include "engine/errors.hpp"
+#include "kernels/bekker.hpp"
 
 namespace scm {
 namespace {
 
-void finite(const std::string& where, const std::string& field, double v) {
-  if (!std::isfinite(v)) throwInput(where, field, formatValue(v), "must be a finite number");
+void finite(const std::string& parameter, double v) {
+  if (!std::isfinite(v)) throwParameter(parameter, formatValue(v), "must be a finite number");
 }
 
 }  // namespace
 
-void validateSoil(const Soil& s, const std::string& where, const std::string& pre) {
+void validateSoil(const Soil& s) {
   const double deg = 180.0 / std::numbers::pi;
-  finite(where, pre + "n", s.n);
-  finite(where, pre + "kc", s.kc);
-  finite(where, pre + "kphi", s.kphi);
-  finite(where, pre + "c", s.c);
-  finite(where, pre + "phi", s.phi * deg);
-  finite(where, pre + "repose", s.repose * deg);
-  finite(where, pre + "b_min", s.bMin);
-  finite(where, pre + "K", s.shearK);
-  if (!(s.n > 0.0 && s.n <= 3.0)) throwInput(where, pre + "n", formatValue(s.n), "sinkage exponent must be in (0, 3]");
-  if (!(s.kphi > 0.0)) throwInput(where, pre + "kphi", formatValue(s.kphi), "frictional modulus must be > 0");
-  if (!(s.c >= 0.0)) throwInput(where, pre + "c", formatValue(s.c), "cohesion must be >= 0 Pa");
+  finite("n", s.n);
+  finite("kc", s.kc);
+  finite("kphi", s.kphi);
+  finite("c", s.c);
+  finite("phi", s.phi * deg);
+  finite("repose", s.repose * deg);
+  finite("b_min", s.bMin);
+  finite("K", s.shearK);
+  if (!(s.n > 0.0 && s.n <= 3.0)) throwParameter("n", formatValue(s.n), "sinkage exponent must be in (0, 3]");
+  if (!(s.kphi > 0.0)) throwParameter("kphi", formatValue(s.kphi), "frictional modulus must be > 0");
+  if (!(s.c >= 0.0)) throwParameter("c", formatValue(s.c), "cohesion must be >= 0 Pa");
   if (!(s.phi >= 0.0 && s.phi < std::numbers::pi / 2))
-    throwInput(where, pre + "phi", formatValue(s.phi * deg), "friction angle must be in [0, 90) degrees");
+    throwParameter("phi", formatValue(s.phi * deg), "friction angle must be in [0, 90) degrees");
   if (!(s.repose >= 0.0 && s.repose < std::numbers::pi / 2))
-    throwInput(where, pre + "repose", formatValue(s.repose * deg), "angle of repose must be in [0, 90) degrees");
-  if (!(s.bMin > 0.0)) throwInput(where, pre + "b_min", formatValue(s.bMin), "smallest plate size must be > 0 m");
-  if (!(s.shearK > 0.0)) throwInput(where, pre + "K", formatValue(s.shearK), "shear modulus must be > 0 m");
-  // Physical ranges beyond the signs. b* is never below b_min (spec §4), and the modulus
+    throwParameter("repose", formatValue(s.repose * deg), "angle of repose must be in [0, 90) degrees");
+  if (!(s.bMin > 0.0)) throwParameter("b_min", formatValue(s.bMin), "smallest plate size must be > 0 m");
+  if (!(s.shearK > 0.0)) throwParameter("K", formatValue(s.shearK), "shear modulus must be > 0 m");
+  // Physical ranges beyond the signs. b* is never below b_min (docs/equations.md §4), and the modulus
   // kc / b + kphi is monotone in b, so it is positive for every reachable b* when it is at b_min.
-  if (s.bMin > 1.0) throwInput(where, pre + "b_min", formatValue(s.bMin), "smallest plate size must be <= 1 m");
-  const double modulus = s.kc / s.bMin + s.kphi;  // eq (4) with gamma 1 [N/m^(n+2)]
+  if (s.bMin > 1.0) throwParameter("b_min", formatValue(s.bMin), "smallest plate size must be <= 1 m");
+  const double modulus = kernels::bekkerModulus(s.kc, s.kphi, s.bMin);  // eq (4) with gamma 1 [N/m^(n+2)]
   if (!(modulus > 0.0))
-    throwInput(where, pre + "kc", formatValue(s.kc),
+    throwParameter("kc", formatValue(s.kc),
                "the pressure modulus kc / b + kphi is " + formatValue(modulus) + " <= 0 at the smallest plate size b_min = " +
                    formatValue(s.bMin) + " m: no pressure for plates narrower than " + formatValue(-s.kc / s.kphi) + " m");
   // The pressure at 0.1 m sinkage beyond 1 GPa (the strength of rock) is no soil.
-  const double p = modulus * std::pow(0.1, s.n);  // [Pa]
+  const double p = kernels::bekkerPressure(modulus, 0.1, s.n);  // [Pa]
   if (!(p <= 1e9)) {
     const bool kcRules = std::abs(s.kc / s.bMin) > s.kphi;
-    throwInput(where, pre + (kcRules ? "kc" : "kphi"), formatValue(kcRules ? s.kc : s.kphi),
+    throwParameter((kcRules ? "kc" : "kphi"), formatValue(kcRules ? s.kc : s.kphi),
                "gives " + formatValue(p) + " Pa at 0.1 m sinkage (with b = b_min), beyond 1 GPa: not a soil");
   }
-  if (!(s.c <= 1e7)) throwInput(where, pre + "c", formatValue(s.c), "cohesion must be <= 1e7 Pa (10 MPa: soft rock)");
-  if (!(s.shearK <= 1.0)) throwInput(where, pre + "K", formatValue(s.shearK), "shear modulus must be <= 1 m");
+  if (!(s.c <= 1e7)) throwParameter("c", formatValue(s.c), "cohesion must be <= 1e7 Pa (10 MPa: soft rock)");
+  if (!(s.shearK <= 1.0)) throwParameter("K", formatValue(s.shearK), "shear modulus must be <= 1 m");
 }
 
 }  // namespace scm

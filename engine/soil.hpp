@@ -1,5 +1,5 @@
 #pragma once
-// Soil parameters (spec §1, Tab. 1). Angles are radians in code, degrees in files.
+// Soil parameters (docs/equations.md §1, Tab. 1). Angles are radians in code, degrees in files.
 #include <string>
 
 namespace scm {
@@ -16,9 +16,9 @@ struct Soil {
   double shearK = 0.01;  // Janosi-Hanamoto shear modulus K [m] (extension only), > 0
 };
 
-// Throws InputError naming `where`, the field and the value for anything outside its
-// physical range: n <= 0 or > 3, phi outside [0, 90 deg), c < 0, kphi <= 0, NaN.
-// fieldPrefix (e.g. "soil.") is put before each field name, for soils inline in a scene.
-void validateSoil(const Soil& s, const std::string& where, const std::string& fieldPrefix = "");
+// Throws ParameterError naming the parameter (n, kc, kphi, c, phi, repose, b_min, K) and its
+// value for anything outside its physical range: n <= 0 or > 3, phi outside [0, 90 deg), c < 0,
+// kphi <= 0, NaN, ... (the reader of a soil file adds the file with withSource).
+void validateSoil(const Soil& s);
 
 }  // namespace scm

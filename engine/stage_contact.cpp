@@ -9,7 +9,7 @@
 namespace scm {
 
 void contactForces(const Model& m, World& w, std::size_t b) {
-  const Body& body = w.bodies[b];
+  const BodyState& body = w.bodies[b];
   BodyScratch& s = w.scratch[b];
   BodyContact& out = w.contacts[b];
   out = BodyContact{};
@@ -41,7 +41,7 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   motion.reference = body.pose().position;
   motion.velocity = body.twist().linear;
   motion.omega = body.twist().angular;
-  const kernels::ContactSoil soil = contactSoil(m.soil, body.mu(), body.vEps());
+  const kernels::ContactSoil soil = contactSoil(m.soil, m.bodies[b].mu(), m.bodies[b].vEps());
   kernels::ShearDisplacement shear;
   if (m.options.contact.frictionModel == kernels::FrictionModel::JanosiHanamoto) {
     // Carry each node's shear displacement over from the last step's window (0 for nodes

@@ -16,7 +16,7 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
   BodyContact& out = w.contacts[b];
   s.removedTotal = 0;
   s.depositGiven = false;
-  if (!m.options.deformation) return;
+  if (!m.options.deformation.enabled) return;
   const kernels::Window& win = s.field.win;
   const std::size_t n = win.size();
   if (n == 0) return;
@@ -28,7 +28,7 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
     if (!s.field.inside[k]) continue;
     const double below = s.field.zb[k] - s.field.h0[k];  // the body's depth under the base [m]
     if (!(std::abs(below) < HeightField::kRange))
-      throwRun(w.bodies[b].name(), w.time,
+      throwRun(m.bodies[b].name(), w.time,
                "would press the soil at (" + formatValue(win.x(int(k % std::size_t(win.nx)))) + ", " +
                    formatValue(win.y(int(k / std::size_t(win.nx)))) + ") m to " + formatValue(below) +
                    " m from its base height, outside the height field's +-21 m range");
@@ -42,7 +42,7 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
   if (removedTotal == 0) return;
   out.displacedVolume = double(removedTotal) * HeightField::kUnit * cell;
 
-  const DeformationOptions& opt = m.options.soil;
+  const DeformationOptions& opt = m.options.deformation;
   if (opt.deposition) {
     const StageClock clock(s.timing.deposition);
     s.deposit.assign(n, 0);
@@ -72,13 +72,13 @@ void commitDisplacement(const Model& m, World& w, std::size_t b) {
   if (s.removedTotal == 0) return;
   const kernels::Window& win = s.field.win;
   const std::size_t n = win.size();
-  const DeformationOptions& opt = m.options.soil;
+  const DeformationOptions& opt = m.options.deformation;
   if (s.depositGiven) {
     for (std::size_t k = 0; k < n; ++k) {
       if (s.deposit[k] == 0) continue;
       if (opt.trackRuts) w.ruts.added(win.i0 + win.li(k), win.j0 + win.lj(k), s.deposit[k]);
       s.units[k] += s.deposit[k];
-      w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
+      w.terrain.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
       s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
     }
   }
@@ -86,7 +86,7 @@ void commitDisplacement(const Model& m, World& w, std::size_t b) {
     if (!s.lowered[k]) continue;
     if (opt.trackRuts) w.ruts.lowered(b, win.i0 + win.li(k), win.j0 + win.lj(k), s.removed[k]);
     s.units[k] -= s.removed[k];
-    w.soil.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
+    w.terrain.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
     s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
   }
   w.displacedTotal += out.displacedVolume;

@@ -47,7 +47,7 @@ class TerrainSource final : public kernels::ErosionSource {
     if (!inDomain(ti, tj)) return false;
     const int S = tile_ + 2;
     const std::int64_t i0 = ti * tile_ - 1, j0 = tj * tile_ - 1;
-    w_.soil.readWindow(i0, j0, S, S, block_.data());
+    w_.terrain.readWindow(i0, j0, S, S, block_.data());
     const bool open[4] = {inDomain(ti + 1, tj), inDomain(ti - 1, tj), inDomain(ti, tj + 1), inDomain(ti, tj - 1)};
     // The nodes that take part: on the grid, in this tile or an open neighbour's.
     const GridSpec& g = m_.grid;
@@ -164,12 +164,12 @@ void erodeSoil(const Model& m, World& w) {
   e.movedVolume = 0.0;
   e.netUnits = 0;
   e.tiles = e.tileSweeps = e.nodeVisits = 0;
-  if (!m.options.deformation || !m.options.soil.erosion) return;
+  if (!m.options.deformation.enabled || !m.options.deformation.erosion) return;
   kernels::ErosionOptions opt;
   opt.dzLimit = m.grid.spacing * std::tan(m.soil.repose);
-  opt.tolerance = m.options.soil.erosionTolerance * opt.dzLimit;
-  opt.maxIterations = m.options.soil.erosionMaxIterations;
-  opt.tile = m.options.soil.erosionTile;
+  opt.tolerance = m.options.deformation.erosionTolerance * opt.dzLimit;
+  opt.maxIterations = m.options.deformation.erosionMaxIterations;
+  opt.tile = m.options.deformation.erosionTile;
   const std::int64_t T = opt.tile;
   const std::size_t nb = w.scratch.size();
 
@@ -179,7 +179,7 @@ void erodeSoil(const Model& m, World& w) {
   e.held.resize(nb);
   e.heldWindow.resize(nb);
   e.reach.resize(nb);
-  const int margin = int(std::ceil(m.options.soil.erosionMargin / m.grid.spacing));
+  const int margin = int(std::ceil(m.options.deformation.erosionMargin / m.grid.spacing));
   for (std::size_t b = 0; b < nb; ++b) {
     const BodyScratch& s = w.scratch[b];
     const kernels::Window& win = s.field.win;
@@ -286,9 +286,9 @@ void erodeSoil(const Model& m, World& w) {
           if (d == 0) continue;
           const std::int64_t i = key.ti * T + x, j = key.tj * T + y;
           e.netUnits += d;
-          if (m.options.soil.trackRuts) w.ruts.added(i, j, d);
+          if (m.options.deformation.trackRuts) w.ruts.added(i, j, d);
           // The change added to the stored offset: exact whatever the base's rounding.
-          w.soil.setOffset(i, j, std::int32_t(std::int64_t(w.soil.offset(i, j)) + d));
+          w.terrain.setOffset(i, j, std::int32_t(std::int64_t(w.terrain.offset(i, j)) + d));
         }
     }
     rep.iterations = std::max(rep.iterations, r.iterations);

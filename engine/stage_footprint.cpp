@@ -4,7 +4,7 @@
 namespace scm {
 
 kernels::Window footprintWindow(const Model& m, const World& w, std::size_t b, std::int32_t offsetBound) {
-  const Body& body = w.bodies[b];
+  const BodyState& body = w.bodies[b];
   // Only nodes where the body reaches below the highest the soil can be under it (the base's
   // highest under each cluster of its triangles plus offsetBound, at least the largest
   // offset stored), plus one ring for the boundary: a wheel's window is its lower part.
@@ -18,11 +18,13 @@ kernels::Window footprintWindow(const Model& m, const World& w, std::size_t b, s
 }
 
 void detectFootprint(const Model& m, World& w, std::size_t b) {
-  detectFootprintIn(m, w, b, footprintWindow(m, w, b, w.soil.maxOffsetBound()));
+  kinematics(m.bodies[b], w.bodies[b]);
+  detectFootprintIn(m, w, b, footprintWindow(m, w, b, w.terrain.maxOffsetBound()));
 }
 
 void detectFootprintIn(const Model& m, World& w, std::size_t b, const kernels::Window& win) {
-  const Body& body = w.bodies[b];
+  const BodyModel& body = m.bodies[b];
+  const BodyState& state = w.bodies[b];
   BodyScratch& s = w.scratch[b];
   // Last step's hit triangles become this step's hints (the two buffers alternate).
   if (s.field.win.size() > 0) {
@@ -31,9 +33,9 @@ void detectFootprintIn(const Model& m, World& w, std::size_t b, const kernels::W
   }
   s.field.resize(win);
   if (win.size() == 0) return;
-  gatherHeights(m.grid, m.base, w.soil, win, s.units, s.field.h, s.field.h0);
+  gatherHeights(m.grid, m.base, w.terrain, win, s.units, s.field.h, s.field.h0);
 
-  const kernels::RayFrame frame = body.rayFrame();
+  const kernels::RayFrame frame = state.rayFrame();
   auto nodeRays = [&] {
     const kernels::NodeRayReport r = kernels::castNodeRays(body.caster(), frame, s.field, &body.surface(), &s.rayHints);
     s.nodeRaysWalked += r.walked;
@@ -42,7 +44,7 @@ void detectFootprintIn(const Model& m, World& w, std::size_t b, const kernels::W
   };
   switch (m.options.footprint) {
     case kernels::FootprintMethod::Columns:
-      body.worldVertices(s.vertices, s.vertexNormals);
+      worldVertices(body, state, s.vertices, s.vertexNormals);
       kernels::lowestVertexColumns(s.vertices, s.vertexNormals, s.field);
       kernels::wholeCellAreas(s.field);
       break;

@@ -59,12 +59,16 @@ void step(const Model& m, World& w, double dt) {
   std::fill(w.ruts.removedStep.begin(), w.ruts.removedStep.end(), 0);
   const std::size_t nb = w.bodies.size();
   for (BodyScratch& s : w.scratch) s.timing = StageTimes{};
+  {
+    const StageClock clock(w.timing.pose);
+    kinematics(m, w);
+  }
 
   // Bodies that share no soil: planned in parallel against the terrain as the step found it
   // (one offset bound for all of them, so their windows do not depend on the order), then
   // committed in body order. The decision depends on the poses only, never on the thread
   // count, so the numbers are the same on any number of threads.
-  const std::int32_t bound = w.soil.maxOffsetBound();
+  const std::int32_t bound = w.terrain.maxOffsetBound();
   independentBodies(m, w, bound, w.bodyWindows, w.independent);
   w.parallelSet.clear();
   for (std::size_t b = 0; b < nb; ++b)
@@ -88,7 +92,7 @@ void step(const Model& m, World& w, double dt) {
   // The rest, one after another, each seeing what those before it did.
   for (std::size_t b = 0; b < nb; ++b) {
     if (w.independent[b]) continue;
-    bodyStages(m, w, b, footprintWindow(m, w, b, w.soil.maxOffsetBound()));
+    bodyStages(m, w, b, footprintWindow(m, w, b, w.terrain.maxOffsetBound()));
     commitTimed(m, w, b);
   }
 

@@ -1,5 +1,5 @@
 #pragma once
-// One step (spec §7): for each body
+// One step (docs/model.md §7): kinematics, then for each body
 //   detectFootprint -> contactForces -> planDisplacement (with deposition) -> commitDisplacement
 // then erodeSoil over the union of the bodies' active regions; each stage takes the
 // immutable Model and the mutable World explicitly. Bodies whose footprint windows overlap
@@ -15,9 +15,13 @@
 
 namespace scm {
 
+// stage_kinematics.cpp, the first stage: every body's bounds and rays' frame from its pose.
+void kinematics(const Model& m, World& w);
+
 // stage_footprint.cpp. offsetBound [units]: at least the largest offset stored; the window
 // is where the body reaches below the base's highest sample plus it (default: the terrain's).
 kernels::Window footprintWindow(const Model& m, const World& w, std::size_t body, std::int32_t offsetBound);
+// For callers outside step() (tests, benchmarks): runs the body's kinematics first.
 void detectFootprint(const Model& m, World& w, std::size_t body);
 // The same over a window footprintWindow gave for this pose and an offset bound.
 void detectFootprintIn(const Model& m, World& w, std::size_t body, const kernels::Window& window);
@@ -33,8 +37,8 @@ void erodeSoil(const Model& m, World& w);                             // stage_e
 void independentBodies(const Model& m, const World& w, std::int32_t offsetBound, std::vector<kernels::Window>& windows,
                        std::vector<std::uint8_t>& independent);
 
-// Runs the stages for every body and advances w.time by dt [s]. Bodies are posed by the
-// caller (a prescribed motion or a rig) before the call.
+// Runs the stages (kinematics first) for every body and advances w.time by dt [s]. Bodies are
+// posed by the caller (a prescribed motion, a rig, the API) before the call.
 void step(const Model& m, World& w, double dt);
 
 }  // namespace scm

@@ -8,36 +8,35 @@
 namespace scm {
 
 namespace {
-void checkSpacing(double spacing, const std::string& where) {
+void checkSpacing(double spacing) {
   if (!(std::isfinite(spacing) && spacing > 0.0))
-    throwInput(where, "terrain.spacing", formatValue(spacing), "grid spacing must be a finite number > 0 m");
+    throwParameter("spacing", formatValue(spacing), "grid spacing must be a finite number > 0 m");
 }
 }  // namespace
 
-GridSpec gridOver(double spacing, const std::array<double, 2>& size, const std::array<double, 2>& origin,
-                  const std::string& where) {
+GridSpec gridOver(double spacing, const std::array<double, 2>& size, const std::array<double, 2>& origin) {
   GridSpec g;
   g.spacing = spacing;
   g.x0 = origin[0];
   g.y0 = origin[1];
-  checkSpacing(spacing, where);  // first: the counts below divide by it
+  checkSpacing(spacing);  // first: the counts below divide by it
   for (std::size_t k = 0; k < 2; ++k)
     if (!(size[k] > 0) || !(size[k] / spacing <= double(1 << 30)))
-      throwInput(where, "terrain.size[" + std::to_string(k) + "]", formatValue(size[k]),
+      throwParameter("size[" + std::to_string(k) + "]", formatValue(size[k]),
                  "terrain size must be > 0 m and at most 2^30 grid spacings");
   g.nx = std::int64_t(std::floor(size[0] / spacing + 1e-9)) + 1;
   g.ny = std::int64_t(std::floor(size[1] / spacing + 1e-9)) + 1;
-  validateGrid(g, where);
+  validateGrid(g);
   return g;
 }
 
-void validateGrid(const GridSpec& g, const std::string& where) {
-  checkSpacing(g.spacing, where);
-  if (!std::isfinite(g.x0)) throwInput(where, "terrain.origin[0]", formatValue(g.x0), "must be finite");
-  if (!std::isfinite(g.y0)) throwInput(where, "terrain.origin[1]", formatValue(g.y0), "must be finite");
+void validateGrid(const GridSpec& g) {
+  checkSpacing(g.spacing);
+  if (!std::isfinite(g.x0)) throwParameter("origin[0]", formatValue(g.x0), "must be finite");
+  if (!std::isfinite(g.y0)) throwParameter("origin[1]", formatValue(g.y0), "must be finite");
   const std::int64_t limit = std::int64_t(1) << 30;  // VDB coordinates are 32-bit
   if (g.nx < 2 || g.ny < 2 || g.nx > limit || g.ny > limit)
-    throwInput(where, "terrain.size", std::to_string(g.nx) + " x " + std::to_string(g.ny) + " nodes",
+    throwParameter("size", std::to_string(g.nx) + " x " + std::to_string(g.ny) + " nodes",
                "terrain must have between 2 and 2^30 nodes per side");
 }
 

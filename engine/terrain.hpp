@@ -1,6 +1,6 @@
 #pragma once
 #include <array>
-// The soil grid's geometry (spec §1): square spacing d, global node indices (i, j) at world
+// The soil grid's geometry (docs/equations.md §1): square spacing d, global node indices (i, j) at world
 // (x0 + i d, y0 + j d), and the undisturbed base surface. Heights live in HeightField.
 #include <cstdint>
 #include <string>
@@ -21,13 +21,13 @@ struct GridSpec {
   double y(std::int64_t j) const { return y0 + double(j) * spacing; }
 };
 
-void validateGrid(const GridSpec& g, const std::string& where);
+// ParameterError (spacing, origin[k], size) for a grid the terrain cannot hold.
+void validateGrid(const GridSpec& g);
 
 // The grid with node (0, 0) at `origin` [m] covering `size` [m] at `spacing` [m]: as many whole
-// spacings as fit along each side, plus one node. Validated; errors name terrain.spacing,
-// terrain.size[k] (> 0 m and at most 2^30 spacings) or terrain.origin[k].
-GridSpec gridOver(double spacing, const std::array<double, 2>& size, const std::array<double, 2>& origin,
-                  const std::string& where);
+// spacings as fit along each side, plus one node. Validated; ParameterErrors name spacing,
+// size[k] (> 0 m and at most 2^30 spacings) or origin[k].
+GridSpec gridOver(double spacing, const std::array<double, 2>& size, const std::array<double, 2>& origin);
 
 // The window of nodes covering [xlo, xhi] x [ylo, yhi] widened by `margin` nodes, clipped to
 // the terrain; nx = 0 when it misses the terrain.

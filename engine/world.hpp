@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/body.hpp"
+#include "engine/body_state.hpp"
 #include "engine/height_field.hpp"
+#include "engine/model.hpp"
 #include "engine/timing.hpp"
 #include "kernels/contact_forces.hpp"
 #include "kernels/deposition.hpp"
@@ -108,7 +109,7 @@ struct ErosionState {
 // Multi-pass bookkeeping: which body last lowered each node, the soil added (deposited or
 // eroded) onto each node since it was last lowered, and so how much of what each body
 // removes is such refill rather than soil no body had pressed before. Only kept when
-// ModelOptions::soil.trackRuts is on; the per-node state lives in two NodeGrids (the
+// ModelOptions::deformation.trackRuts is on; the per-node state lives in two NodeGrids (the
 // terrain's sparse layout), so it follows the touched area and costs nothing when off.
 struct RutLedger {
   NodeGrid<std::int32_t> owner;    // node -> 1 + the body that last lowered it (0: none yet)
@@ -123,8 +124,8 @@ struct RutLedger {
 };
 
 struct World {
-  HeightField soil;
-  std::vector<Body> bodies;
+  HeightField terrain;                // the soil's height field: offsets from the base surface
+  std::vector<BodyState> bodies;      // one per Model::bodies entry: pose, twist, derived bounds
   std::vector<BodyScratch> scratch;   // one per body
   std::vector<BodyContact> contacts;  // one per body, from the last step
   double time = 0.0;                  // [s]
@@ -149,8 +150,15 @@ struct World {
     Affinity& operator=(const Affinity&) { return *this; }
   };
   Affinity bodyAffinity, erosionAffinity;
-
-  void addBody(Body b);
 };
+
+// Adds a body: its model to m.bodies, its state (posed at the origin, kinematics done) and
+// per-body buffers to w. Returns its index. Used while a simulation is assembled, before
+// its first step.
+std::size_t addBody(Model& m, World& w, BodyModel body);
+
+// A fresh World for a Model that holds its bodies already (MuJoCo's mj_makeData): one state per
+// body, posed at the origin, and its buffers. Many Worlds can share one Model (a sweep's cases).
+World makeWorld(const Model& m);
 
 }  // namespace scm

@@ -22,15 +22,15 @@ std::string num(double v) {
   return s.str();
 }
 
-// Soil volume bookkeeping (spec §6, one quadrature): the total soil volume is the sum of all
+// Soil volume bookkeeping (docs/equations.md §6, one quadrature): the total soil volume is the sum of all
 // offsets times d^2; removal, deposition and erosion move integer units, so it is exact.
 nlohmann::json volumeSummary(const SceneSpec& scene, const World& world) {
   const double cell = scene.model.grid.spacing * scene.model.grid.spacing;
-  const double change = double(world.soil.sumUnits()) * HeightField::kUnit * cell;
+  const double change = double(world.terrain.sumUnits()) * HeightField::kUnit * cell;
   // With deposition off the displaced soil is compacted away, not moved: the total then
   // falls by exactly the displaced volume (relative error 1 by design), so "conserving"
   // says which of the two a run is.
-  return {{"conserving", scene.model.options.soil.deposition},
+  return {{"conserving", scene.model.options.deformation.deposition},
           {"displaced", world.displacedTotal},
           {"deposited", world.depositedTotal},
           {"eroded_net", double(world.erodedNetUnits) * HeightField::kUnit * cell},
@@ -78,7 +78,7 @@ std::string writeFileAtomic(const std::string& dir, const std::string& name, con
 }
 
 nlohmann::json paperTable2() {
-  // spec §8: applied n = 0.63, kc = 2370, kphi = 63000; values marked "≈" are readings.
+  // docs/equations.md §8: applied n = 0.63, kc = 2370, kphi = 63000; values marked "≈" are readings.
   return nlohmann::json::array({
       {{"resolution", 0.005}, {"n", 0.6343}, {"kc", 2270.0}, {"kphi", 62620.0}},
       {{"resolution", 0.0075}, {"n", 0.633}, {"kc", 2357.78}, {"kphi", 63020.0}},
@@ -150,16 +150,16 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
           {"files", {{"curves", "bevameter_curves.csv"}, {"identification", "identification.csv"}}}};
 }
 
-nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
-                                 PressSeriesWriter& series, const World& world) {
+nlohmann::json writePrescribedOutputs(const std::string& dir, const SceneSpec& scene, const PrescribedResult& r,
+                                 PrescribedSeriesWriter& series, const World& world) {
   series.finish();
   nlohmann::json bodies = nlohmann::json::array();
   std::size_t nonFinite = 0;
   const auto& stats = series.stats();
   for (std::size_t b = 0; b < stats.size(); ++b) {
-    const PressSample& last = stats[b].last;
+    const PrescribedSample& last = stats[b].last;
     nonFinite += stats[b].nonFinite;
-    bodies.push_back({{"name", world.bodies[b].name()},
+    bodies.push_back({{"name", scene.bodies[b].name},
                       {"final_force", {last.wrench.force.x(), last.wrench.force.y(), last.wrench.force.z()}},
                       {"final_moment", {last.wrench.moment.x(), last.wrench.moment.y(), last.wrench.moment.z()}},
                       {"max_sinkage", stats[b].maxSinkage},
@@ -169,12 +169,12 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
   // Multi-pass: per body in track (scene) order, means over the steady window. The refill
   // ahead of body k is the soil added (deposited or eroded) onto the rut of body k - 1.
   nlohmann::json wheels = nlohmann::json::array();
-  if (scene.model.options.soil.trackRuts) {
+  if (scene.model.options.deformation.trackRuts) {
     const double cell = scene.model.grid.spacing * scene.model.grid.spacing * HeightField::kUnit;
     for (std::size_t b = 0; b < stats.size(); ++b) {
       const auto& st = stats[b];
       const double c = st.steadySteps > 0 ? double(st.steadySteps) : 1.0;
-      wheels.push_back({{"name", world.bodies[b].name()},
+      wheels.push_back({{"name", scene.bodies[b].name},
                         {"displaced_volume", st.steadyDisplaced / c},
                         {"refill_volume", st.steadyRefill / c},
                         {"rolling_resistance", st.steadyRolling / c},
@@ -187,25 +187,25 @@ nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene,
                         {"steady_steps", st.steadySteps}});
     }
   }
-  const double touched = double(world.soil.touchedNodes());
+  const double touched = double(world.terrain.touchedNodes());
   return {{"scenario", "press"},
           {"steps", scene.steps},
           {"dt", scene.dt},
           {"bodies", bodies},
           {"volume", volumeSummary(scene, world)},
           {"erosion",
-           {{"enabled", scene.model.options.deformation && scene.model.options.soil.erosion},
+           {{"enabled", scene.model.options.deformation.enabled && scene.model.options.deformation.erosion},
             {"max_passes", r.maxErosionPasses},
             {"unconverged_steps", r.erosionUnconvergedSteps},
             {"moved_volume", world.erodedMovedTotal}}},
           {"terrain",
-           {{"checksum", terrainChecksum(world.soil)},
+           {{"checksum", terrainChecksum(world.terrain)},
             {"spacing", scene.model.grid.spacing},
             {"nodes", {scene.model.grid.nx, scene.model.grid.ny}},
-            {"touched_nodes", world.soil.touchedNodes()},
-            {"memory_bytes", world.soil.memoryBytes()},
-            {"bytes", world.soil.memoryBytes()},
-            {"bytes_per_touched_node", touched > 0 ? double(world.soil.memoryBytes()) / touched : 0.0}}},
+            {"touched_nodes", world.terrain.touchedNodes()},
+            {"memory_bytes", world.terrain.memoryBytes()},
+            {"bytes", world.terrain.memoryBytes()},
+            {"bytes_per_touched_node", touched > 0 ? double(world.terrain.memoryBytes()) / touched : 0.0}}},
           {"non_finite_node_forces", nonFinite},
           {"wheels", wheels},
           {"files", {{"series", "series.csv"}}}};

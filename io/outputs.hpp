@@ -5,12 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "engine/bevameter.hpp"
-#include "engine/press.hpp"
-#include "engine/slip_sweep.hpp"
+#include "scenarios/bevameter.hpp"
+#include "scenarios/prescribed.hpp"
+#include "scenarios/slip_sweep.hpp"
 #include "engine/timing.hpp"
 #include "engine/world.hpp"
-#include "io/press_series_writer.hpp"
+#include "io/prescribed_series_writer.hpp"
 #include "io/scene.hpp"
 
 namespace scm::io {
@@ -18,7 +18,7 @@ namespace scm::io {
 // Writes text to dir/name atomically; returns the path.
 std::string writeFileAtomic(const std::string& dir, const std::string& name, const std::string& text);
 
-// The paper's Tab. 2 as read in spec §8, for printing beside scm's identification.
+// The paper's Tab. 2 as read in docs/equations.md §8, for printing beside scm's identification.
 nlohmann::json paperTable2();
 
 // bevameter_curves.csv, identification.csv; returns the summary (not yet written).
@@ -26,8 +26,8 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
 
 // Finishes series.csv (streamed by `series` as the run went); returns the summary (not yet
 // written).
-nlohmann::json writePressOutputs(const std::string& dir, const SceneSpec& scene, const PressResult& r,
-                                 PressSeriesWriter& series, const World& world);
+nlohmann::json writePrescribedOutputs(const std::string& dir, const SceneSpec& scene, const PrescribedResult& r,
+                                 PrescribedSeriesWriter& series, const World& world);
 
 // sweep.csv, sweep_wheels.csv (rig_series.csv is streamed: io/rig_series_writer.hpp);
 // returns the summary (not yet written).

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/rig.hpp"
+#include "scenarios/rig.hpp"
 
 namespace scm::io {
 

@@ -104,11 +104,11 @@ TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string
     else
       mesh = generated(n, [&] {
         const double thickness = n.positive("grouser_thickness");  // [m]
-        // Thinner grousers alias between the vertical rays (spec §3): a warning, not an error.
+        // Thinner grousers alias between the vertical rays (docs/equations.md §3): a warning, not an error.
         if (thickness < 2 * spacing)
           warnings.push_back(n.file + ": field '" + n.field("grouser_thickness") + "' = " + formatValue(thickness) +
                              ": thinner than 2 grid spacings (" + formatValue(2 * spacing) +
-                             " m); grousers alias between the vertical rays (spec §3)");
+                             " m); grousers alias between the vertical rays (docs/equations.md §3)");
         return makeGrouserWheel(r, b, segs, wsegs, n.integer("grousers", 1, 1 << 12), n.positive("grouser_height"),
                                 thickness);
       });
@@ -136,7 +136,7 @@ void readTerrain(const JsonNode& t, Model& m) {
   const double spacing = t.positive("spacing");
   const auto size = t.numbers("size", 2, 2);  // [m]
   const auto origin = t.has("origin") ? t.numbers("origin", 2, 2) : std::vector<double>{0.0, 0.0};
-  m.grid = gridOver(spacing, {size[0], size[1]}, {origin[0], origin[1]}, t.file);
+  m.grid = withSource(t.file, "terrain.", [&] { return gridOver(spacing, {size[0], size[1]}, {origin[0], origin[1]}); });
   if (!t.has("base")) {
     m.base = BaseSurface::flat(0.0);
     return;
@@ -341,21 +341,21 @@ ModelOptions readOptions(const JsonNode& o) {
   opt.contact.frictionModel = o.choice("friction_model", {"coulomb", "janosi"}, "coulomb") == "coulomb"
                                   ? kernels::FrictionModel::Coulomb
                                   : kernels::FrictionModel::JanosiHanamoto;
-  opt.deformation = o.boolean("deformation", true);
-  opt.soil.deposition = o.boolean("deposition", true);
-  opt.soil.exponent = o.integer("deposition_exponent", 3, 1, 5);
-  if (opt.soil.exponent % 2 == 0)
-    throwInput(o.file, o.field("deposition_exponent"), std::to_string(opt.soil.exponent), "must be 1, 3 or 5");
-  opt.soil.erosion = o.boolean("erosion", true);
-  opt.soil.erosionMaxIterations = o.integer("erosion_max_iterations", opt.soil.erosionMaxIterations, 0, 1000000);
-  opt.soil.erosionTolerance = o.positive("erosion_tolerance", opt.soil.erosionTolerance);
-  opt.soil.erosionMargin = o.number("erosion_margin", opt.soil.erosionMargin);
-  opt.soil.erosionTile = o.integer("erosion_tile", opt.soil.erosionTile, 2, 64);
-  if (opt.soil.erosionTile % 2 != 0)
-    throwInput(o.file, o.field("erosion_tile"), std::to_string(opt.soil.erosionTile), "must be even");
-  opt.soil.trackRuts = o.boolean("track_ruts", false);
-  if (opt.soil.erosionMargin < 0)
-    throwInput(o.file, o.field("erosion_margin"), formatValue(opt.soil.erosionMargin), "must be >= 0 m");
+  opt.deformation.enabled = o.boolean("deformation", true);
+  opt.deformation.deposition = o.boolean("deposition", true);
+  opt.deformation.exponent = o.integer("deposition_exponent", 3, 1, 5);
+  if (opt.deformation.exponent % 2 == 0)
+    throwInput(o.file, o.field("deposition_exponent"), std::to_string(opt.deformation.exponent), "must be 1, 3 or 5");
+  opt.deformation.erosion = o.boolean("erosion", true);
+  opt.deformation.erosionMaxIterations = o.integer("erosion_max_iterations", opt.deformation.erosionMaxIterations, 0, 1000000);
+  opt.deformation.erosionTolerance = o.positive("erosion_tolerance", opt.deformation.erosionTolerance);
+  opt.deformation.erosionMargin = o.number("erosion_margin", opt.deformation.erosionMargin);
+  opt.deformation.erosionTile = o.integer("erosion_tile", opt.deformation.erosionTile, 2, 64);
+  if (opt.deformation.erosionTile % 2 != 0)
+    throwInput(o.file, o.field("erosion_tile"), std::to_string(opt.deformation.erosionTile), "must be even");
+  opt.deformation.trackRuts = o.boolean("track_ruts", false);
+  if (opt.deformation.erosionMargin < 0)
+    throwInput(o.file, o.field("erosion_margin"), formatValue(opt.deformation.erosionMargin), "must be >= 0 m");
   return opt;
 }
 
@@ -369,7 +369,7 @@ SceneSpec readScene(const std::string& path, bool force) {
   s.file = path;
   s.name = root.string("name", fs::path(path).stem().string());
   const std::string scenario = root.choice("scenario", {"bevameter", "press", "wheel_rig"}, "");
-  s.scenario = scenario == "bevameter" ? Scenario::Bevameter : scenario == "press" ? Scenario::Press : Scenario::WheelRig;
+  s.scenario = scenario == "bevameter" ? Scenario::Bevameter : scenario == "press" ? Scenario::Prescribed : Scenario::WheelRig;
 
   if (!root.has("soil")) throwInput(path, "soil", "", "required soil (a file path or an object) is missing");
   if (j.at("soil").is_string()) {

@@ -4,16 +4,16 @@
 #include <string>
 #include <vector>
 
-#include "engine/bevameter.hpp"
-#include "engine/body.hpp"
+#include "scenarios/bevameter.hpp"
+#include "engine/body_state.hpp"
 #include "engine/model.hpp"
-#include "engine/motion.hpp"
-#include "engine/rig.hpp"
+#include "scenarios/motion.hpp"
+#include "scenarios/rig.hpp"
 #include "io/soil_json.hpp"
 
 namespace scm::io {
 
-enum class Scenario { Bevameter, Press, WheelRig };
+enum class Scenario { Bevameter, Prescribed, WheelRig };
 
 struct BodySpec {
   std::string name;
@@ -27,7 +27,7 @@ struct BodySpec {
 
 struct SceneSpec {
   std::string file, name;
-  Scenario scenario = Scenario::Press;
+  Scenario scenario = Scenario::Prescribed;
   SoilRecord soil;
   std::string soilFile;  // empty when the soil is inline
   Model model;           // soil, grid, base surface and options

@@ -22,7 +22,7 @@ SoilRecord readSoil(const JsonNode& node) {
   s.shearK = node.number("K", s.shearK);
   r.source = node.string("source", "");
   r.confidence = node.string("confidence", "");
-  validateSoil(s, node.file, node.path.empty() ? "" : node.path + ".");
+  withSource(node.file, node.path.empty() ? "" : node.path + ".", [&] { validateSoil(s); });
   return r;
 }
 

@@ -96,7 +96,7 @@ bool pngFinish(PngOut& o) {
 
 void writeTerrainPng(const std::string& path, const Model& model, const HeightField& field, int margin,
                      int maxPixels) {
-  validateGrid(model.grid, path);
+  withSource(path, "terrain.", [&] { validateGrid(model.grid); });
   if (margin < 0) throwInput(path, "margin", std::to_string(margin), "must be >= 0 nodes");
   if (maxPixels < 1) throwInput(path, "maxPixels", std::to_string(maxPixels), "must be >= 1");
 

@@ -168,7 +168,7 @@ TerrainRegion touchedRegion(const HeightField& field, const GridSpec& grid, int 
 
 void writeTerrainVdb(const std::string& path, const Model& model, const HeightField& field,
                      const TerrainVdbOptions& opt) {
-  validateGrid(model.grid, path);
+  withSource(path, "terrain.", [&] { validateGrid(model.grid); });
   if (opt.margin < 0) throwInput(path, "margin", std::to_string(opt.margin), "must be >= 0 nodes");
   if (!(std::isfinite(opt.levelSetHalfWidth) && opt.levelSetHalfWidth >= 1.0))
     throwInput(path, "levelSetHalfWidth", formatValue(opt.levelSetHalfWidth), "must be a finite number >= 1 voxel");

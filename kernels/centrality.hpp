@@ -1,5 +1,5 @@
 #pragma once
-// Centrality weights gamma_i of a patch (spec §4, eq (3)), with area weights a_i so that
+// Centrality weights gamma_i of a patch (docs/equations.md §4, eq (3)), with area weights a_i so that
 // sum a_i gamma_i = A. The O(m) moment form is the engine's; the O(m^2) pairwise sum is
 // kept as the reference the tests compare against.
 #include <cstdint>

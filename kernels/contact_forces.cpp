@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/bekker.hpp"
 namespace scm::kernels {
 namespace {
 
@@ -34,7 +35,7 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
   for (const Patch& patch : ps.patches) {
     const double b = std::max(patch.bstar, soil.bMin);
     if (patch.bstar < soil.bMin) ++out.clampedPatches;
-    const double modulus = soil.kc / b + soil.kphi;  // eq (4): kc/b* + kphi
+    const double modulus = bekkerModulus(soil.kc, soil.kphi, b);  // eq (4): kc/b* + kphi
     const Parts parts = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<std::size_t>(patch.begin, patch.end, kGrain), Parts{},
         [&](const tbb::blocked_range<std::size_t>& r, Parts acc) {
@@ -44,7 +45,7 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
             const Eigen::Vector3d x(w.x(w.li(n)), w.y(w.lj(n)), f.zcell[n]);
             const Eigen::Vector3d& nu = f.ncell[n];
             const double z = f.h0[n] - f.zcell[n];  // sinkage below the undisturbed level, §4
-            const double p = z > 0.0 ? std::max(0.0, gamma[n] * modulus * std::pow(z, soil.n)) : 0.0;  // eq (4)
+            const double p = std::max(0.0, bekkerPressure(gamma[n] * modulus, z, soil.n));  // eq (4)
             pressure[n] = p;
             const double as = a / std::max(std::abs(nu.z()), soil.cosThetaMax);  // body surface area, §5
             const Eigen::Vector3d arm = x - motion.reference;
@@ -66,7 +67,7 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
               const Eigen::Vector3d vt = v - v.dot(nu) * nu;
               const double speed = vt.norm();
               if (janosi) {
-                // spec §5: tau = (c + p tan phi)(1 - e^(-j/K)), j grown by |v_t| dt in contact.
+                // docs/equations.md §5: tau = (c + p tan phi)(1 - e^(-j/K)), j grown by |v_t| dt in contact.
                 const double j = (*shear.previous)[n] + speed * shear.dt;
                 (*shear.current)[n] = j;
                 const double tau = strength * (1.0 - std::exp(-j / soil.shearK));

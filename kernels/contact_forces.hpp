@@ -1,5 +1,5 @@
 #pragma once
-// Pressure (spec §4, eqs (1)-(4)) and contact forces (spec §5, eqs (5)-(7)) per footprint
+// Pressure (docs/equations.md §4, eqs (1)-(4)) and contact forces (docs/equations.md §5, eqs (5)-(7)) per footprint
 // node, and their resultant about the body's reference point, summed in a fixed order.
 #include <Eigen/Geometry>
 #include <vector>
@@ -26,7 +26,7 @@ enum class PressureDirection { Normal, Vertical };
 
 enum class FrictionModel {
   Coulomb,         // eq (7): min(mu p, c + p tan phi), regularised below v_eps
-  JanosiHanamoto,  // spec §5 extension: (c + p tan phi)(1 - exp(-j/K)), j the node's shear displacement
+  JanosiHanamoto,  // docs/equations.md §5 extension: (c + p tan phi)(1 - exp(-j/K)), j the node's shear displacement
 };
 
 struct ContactSwitches {

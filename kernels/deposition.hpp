@@ -1,5 +1,5 @@
 #pragma once
-// Where the soil lowered under a body goes (spec §6, eqs (8)-(11)): each footprint node's
+// Where the soil lowered under a body goes (docs/equations.md §6, eqs (8)-(11)): each footprint node's
 // removed volume is split into a sinkage part (dz cos^2 beta) and a bulldozing part
 // (dz sin^2 beta) and spread over the border nodes (outside the footprint, 8-adjacent to
 // it) with inverse-square weights, the bulldozing part further weighted by cos^m alpha

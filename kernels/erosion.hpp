@@ -1,5 +1,5 @@
 #pragma once
-// Erosion to the angle of repose (spec §6, eqs (12)-(13), Olsen's thermal erosion): a node
+// Erosion to the angle of repose (docs/equations.md §6, eqs (12)-(13), Olsen's thermal erosion): a node
 // whose largest downhill difference to a 4-neighbour exceeds dz_limit = d tan(repose) sends
 // half the excess to the neighbours below the limit, in proportion to their differences.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Footprint (spec §3): which window nodes the body presses, with what area, sinkage and
+// Footprint (docs/equations.md §3): which window nodes the body presses, with what area, sinkage and
 // normal. Three methods trade speed for accuracy:
 //   columns  the paper's lowest mesh vertex per grid column (baseline);
 //   rays     one vertical Embree ray per node, a node owns its whole d x d dual cell;
@@ -42,6 +42,7 @@ struct FootprintField {
 // Where the body is: rays start below its lowest point and stop above its highest.
 struct RayFrame {
   Eigen::Vector3d position;  // body reference point, world [m]
+  RayRotation rotation;      // body orientation
   double zlo = 0.0, zhi = 0.0;  // world z extent of the body [m]
   // World x, y bounds of the body [m]: a node outside them misses without a ray.
   double xlo = -std::numeric_limits<double>::infinity(), xhi = std::numeric_limits<double>::infinity();

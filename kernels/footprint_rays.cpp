@@ -77,12 +77,12 @@ NodeRayReport castNodeRays(const RayCaster& rc, const RayFrame& frame, Footprint
   const double zorigin = frame.position.z() + double(oz);
   const bool walk = mesh && mesh->convex && hints && mesh->outward.size() == mesh->triangles.size();
   std::optional<ConvexWalk> walker;
-  if (walk) walker.emplace(*mesh, rc.rotation(), double(oz), double(tfar));
+  if (walk) walker.emplace(*mesh, frame.rotation.R, double(oz), double(tfar));
   auto record = [&](std::size_t node, std::int32_t prim, double zb) {
     f.prim[node] = prim;
     if (prim >= 0) {
       f.zb[node] = zb;
-      f.normal[node] = rc.soilNormal(prim);
+      f.normal[node] = rc.soilNormal(frame.rotation, prim);
     } else {
       f.zb[node] = std::numeric_limits<double>::infinity();
       f.normal[node] = Eigen::Vector3d(0, 0, -1);
@@ -113,7 +113,7 @@ NodeRayReport castNodeRays(const RayCaster& rc, const RayFrame& frame, Footprint
       for (int k = 0; k < count; ++k) {
         const std::size_t node = std::size_t(first + k);
         const int li = int(node % std::size_t(w.nx)), lj = int(node / std::size_t(w.nx));
-        // Ray origins relative to the body position, in double, then float (spec §3).
+        // Ray origins relative to the body position, in double, then float (docs/equations.md §3).
         const double x = w.x(li) - frame.position.x(), y = w.y(lj) - frame.position.y();
         // Beyond the body's bounds (and Embree's float copy of the mesh, 1 um): no ray can meet it.
         if (w.x(li) < frame.xlo - kSlack || w.x(li) > frame.xhi + kSlack || w.y(lj) < frame.ylo - kSlack ||
@@ -144,7 +144,7 @@ NodeRayReport castNodeRays(const RayCaster& rc, const RayFrame& frame, Footprint
       outside += out;
       for (int p0 = 0; p0 < left; p0 += RayCaster::kPacket) {
         const int c = std::min(RayCaster::kPacket, left - p0);
-        rc.castUp(c, ox + p0, oy + p0, oz, tfar, t, prim);
+        rc.castUp(frame.rotation, c, ox + p0, oy + p0, oz, tfar, t, prim);
         for (int k = 0; k < c; ++k)
           record(std::size_t(first + pending[p0 + k]), prim[k], prim[k] >= 0 ? zorigin + double(t[k]) : 0.0);
       }

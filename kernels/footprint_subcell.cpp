@@ -52,7 +52,7 @@ struct CellRefiner {
 
   bool insideAt(double x, double y) const {
     std::int32_t prim;
-    const float t = rc.castUp1(float(x - frame.position.x()), float(y - frame.position.y()), oz, tfar, &prim);
+    const float t = rc.castUp1(frame.rotation, float(x - frame.position.x()), float(y - frame.position.y()), oz, tfar, &prim);
     return prim >= 0 && zorigin + double(t) < soilHeight(f, x, y);
   }
 
@@ -111,14 +111,14 @@ void subcellAreas(const RayCaster& rc, const RayFrame& frame, const SubcellOptio
           ox[k] = float(pos[k0 + k].x - frame.position.x());
           oy[k] = float(pos[k0 + k].y - frame.position.y());
         }
-        rc.castUp(count, ox, oy, oz, tfar, t, prim);
+        rc.castUp(frame.rotation, count, ox, oy, oz, tfar, t, prim);
         for (int k = 0; k < count; ++k) {
           const double z = zorigin + double(t[k]);
           const bool hit = prim[k] >= 0 && z < soilHeight(f, pos[k0 + k].x, pos[k0 + k].y);
           in[k0 + k] = hit;
           if (hit) {
             zsum += z;
-            nsum += rc.soilNormal(prim[k]);
+            nsum += rc.soilNormal(frame.rotation, prim[k]);
             ++hits;
           }
         }

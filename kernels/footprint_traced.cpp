@@ -1,4 +1,4 @@
-// subcell, traced (spec §3, design card): the footprint's contour located exactly instead
+// subcell, traced (docs/equations.md §3, design card): the footprint's contour located exactly instead
 // of sampled. The body is piecewise planar and the soil bilinear between the nodes, so the
 // region where the body is below the soil, {zb(x, y) < h(x, y)}, is bounded by two kinds
 // of curve: zero lines, where the lowest triangle's plane crosses the soil (a chord in each
@@ -107,7 +107,7 @@ namespace {
 class Tracer {
  public:
   Tracer(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f, TraceScratch::Impl& s)
-      : rc_(rc), frame_(frame), mesh_(mesh), f_(f), w_(f.win), s_(s), R_(rc.rotation()) {
+      : rc_(rc), frame_(frame), mesh_(mesh), f_(f), w_(f.win), s_(s), R_(frame.rotation.R) {
     d_ = w_.d;
     tol_ = 1e-7 * d_;
     maxSteps_ = 64 + 16 * std::int64_t(w_.size());
@@ -658,7 +658,7 @@ bool Tracer::castAt(std::size_t n, At&& at, Use&& use) {
       ox[k] = float(w_.x0 + x.x() - frame_.position.x());
       oy[k] = float(w_.y0 + x.y() - frame_.position.y());
     }
-    rc_.castUp(count, ox, oy, oz, tfar, t, prim);
+    rc_.castUp(frame_.rotation, count, ox, oy, oz, tfar, t, prim);
     report_.rays += count;
     for (int k = 0; k < count; ++k)
       if (!use(c0 + std::size_t(k), zorigin + double(t[k]), prim[k])) return false;
@@ -691,11 +691,11 @@ void Tracer::centroids() {
         const V2& x = s_.centroid[i];
         if (prim >= 0 && z < soilAnywhere(x)) {
           f_.zcell[n] = z;
-          f_.ncell[n] = rc_.soilNormal(prim);
+          f_.ncell[n] = rc_.soilNormal(frame_.rotation, prim);
         } else if (!f_.inside[n] && s_.cellTri[n] >= 0) {
           const Posed T = pose(s_.cellTri[n]);
           f_.zcell[n] = T.flat ? T.z[0] : T.zAt(x);
-          f_.ncell[n] = rc_.soilNormal(s_.cellTri[n]);
+          f_.ncell[n] = rc_.soilNormal(frame_.rotation, s_.cellTri[n]);
         }
         // Nothing found over the part (the node's own ray missed too): no height to press with.
         if (!std::isfinite(f_.zcell[n])) f_.area[n] = 0.0;

@@ -1,5 +1,5 @@
 #pragma once
-// Connected footprint patches (4-connectivity, spec §3) and their size measures (spec §4).
+// Connected footprint patches (4-connectivity, docs/equations.md §3) and their size measures (docs/equations.md §4).
 #include <cstdint>
 #include <vector>
 

@@ -42,8 +42,6 @@ RayCaster::RayCaster(const std::vector<float>& vertices, const std::vector<std::
     const double len = n.norm();
     localNormals_[t] = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d(0, 0, -1);
   }
-
-  setRotation(Eigen::Matrix3d::Identity());
 }
 
 RayCaster::~RayCaster() {
@@ -51,19 +49,16 @@ RayCaster::~RayCaster() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-void RayCaster::setRotation(const Eigen::Matrix3d& R) {
-  R_ = R;
-  // Rays are turned into the body frame here (what an instance transform would do per ray,
-  // without the top-level BVH or its commit): world +z is the body's R^T e_z.
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) toBody_[3 * r + c] = float(R(c, r));
+RayRotation::RayRotation(const Eigen::Matrix3d& r) : R(r) {
+  for (int i = 0; i < 3; ++i)
+    for (int c = 0; c < 3; ++c) toBody[3 * i + c] = float(r(c, i));
 }
 
-void RayCaster::castUp(int count, const float* ox, const float* oy, float oz, float tfar,
+void RayCaster::castUp(const RayRotation& q, int count, const float* ox, const float* oy, float oz, float tfar,
                        float* t, std::int32_t* prim) const {
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[kPacket];
-  const float* Q = toBody_;
+  const float* Q = q.toBody;
   for (int k = 0; k < kPacket; ++k) {
     const bool on = k < count;
     valid[k] = on ? -1 : 0;
@@ -94,9 +89,9 @@ void RayCaster::castUp(int count, const float* ox, const float* oy, float oz, fl
   }
 }
 
-float RayCaster::castUp1(float ox, float oy, float oz, float tfar, std::int32_t* prim) const {
+float RayCaster::castUp1(const RayRotation& q, float ox, float oy, float oz, float tfar, std::int32_t* prim) const {
   RTCRayHit rh;
-  const float* Q = toBody_;
+  const float* Q = q.toBody;
   rh.ray.org_x = Q[0] * ox + Q[1] * oy + Q[2] * oz;
   rh.ray.org_y = Q[3] * ox + Q[4] * oy + Q[5] * oz;
   rh.ray.org_z = Q[6] * ox + Q[7] * oy + Q[8] * oz;
@@ -118,8 +113,8 @@ float RayCaster::castUp1(float ox, float oy, float oz, float tfar, std::int32_t*
   return hit ? rh.ray.tfar : kMiss;
 }
 
-Eigen::Vector3d RayCaster::soilNormal(std::int32_t prim) const {
-  Eigen::Vector3d n = R_ * localNormals_[std::size_t(prim)];
+Eigen::Vector3d RayCaster::soilNormal(const RayRotation& q, std::int32_t prim) const {
+  Eigen::Vector3d n = q.R * localNormals_[std::size_t(prim)];
   return n.z() > 0 ? Eigen::Vector3d(-n) : n;
 }
 

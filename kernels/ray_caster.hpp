@@ -1,6 +1,7 @@
 #pragma once
-// One Embree BVH per mesh, built once in the body frame; the body's orientation turns the
-// rays into that frame (nothing is rebuilt or committed per pose). Rays are formed in a
+// One Embree BVH per mesh, built once in the body frame and never changed after (it belongs to
+// the immutable body model); the body's orientation, passed with each cast, turns the rays
+// into that frame (nothing is rebuilt or committed per pose). Rays are formed in a
 // frame centred on the body's position so float precision does not depend on where the
 // body is.
 #include <Eigen/Geometry>
@@ -13,6 +14,16 @@ struct RTCSceneTy;
 
 namespace scm::kernels {
 
+// A body's orientation as the casts use it: body-to-world R [-] and, for the rays, world-to-body
+// R^T in floats (what an instance transform would do per ray, without a top-level BVH or its
+// commit: world +z is the body's R^T e_z).
+struct RayRotation {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();    // body to world
+  float toBody[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};      // world to body, row-major (R^T)
+  RayRotation() = default;
+  explicit RayRotation(const Eigen::Matrix3d& r);
+};
+
 class RayCaster {
  public:
   static constexpr int kPacket = 16;
@@ -24,26 +35,20 @@ class RayCaster {
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
 
-  // Sets the body-to-world rotation the rays are turned by.
-  void setRotation(const Eigen::Matrix3d& R);
-  const Eigen::Matrix3d& rotation() const { return R_; }  // body to world
-
   // Upward (+z world) rays from origins relative to the body position [m].
   // Writes the hit distance (kMiss if none) and the hit triangle (-1 if none).
-  void castUp(int count, const float* ox, const float* oy, float oz, float tfar,
+  void castUp(const RayRotation& q, int count, const float* ox, const float* oy, float oz, float tfar,
               float* t, std::int32_t* prim) const;  // count <= kPacket, one packet
-  float castUp1(float ox, float oy, float oz, float tfar, std::int32_t* prim) const;
+  float castUp1(const RayRotation& q, float ox, float oy, float oz, float tfar, std::int32_t* prim) const;
 
   // Unit world normal of triangle `prim`, oriented into the soil (n_z <= 0) since the
   // upward ray meets the body's underside from below.
-  Eigen::Vector3d soilNormal(std::int32_t prim) const;
+  Eigen::Vector3d soilNormal(const RayRotation& q, std::int32_t prim) const;
 
  private:
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* mesh_ = nullptr;
-  float toBody_[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // world to body, row-major (R^T)
   std::vector<Eigen::Vector3d> localNormals_;
-  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
 };
 
 }  // namespace scm::kernels

@@ -1,5 +1,7 @@
 #include "kernels/vertical_response.hpp"
 
+#include "kernels/bekker.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,7 +25,7 @@ double VerticalResponse::pressure(const Node& q, double dz) const {
   const double zeta = q.zeta - dz;
   if (!(zeta > 0.0)) return 0.0;
   if (q.p0 > 0.0) return q.p0 * powOnePlus(-dz / q.zeta, n_);
-  return modulus_ * std::pow(zeta, n_);  // eq (4) with gamma 1
+  return bekkerPressure(modulus_, zeta, n_);  // eq (4) with gamma 1
 }
 
 void VerticalResponse::build(const FootprintField& f, const std::vector<double>& pressure,

@@ -30,7 +30,7 @@ struct VerticalResponseInput {
   Eigen::Vector3d reference = Eigen::Vector3d::Zero(); // its reference point [m]
   double exponent = 1.0;                            // n of eq (1) [-]
   double modulus = 0.0;  // kc/b* + kphi for nodes outside this step's patches, eq (4) [N/m^(n+2)]
-  double cosThetaMax = 0.17364817766693041;  // cap of the surface slope on near-vertical faces (spec §5)
+  double cosThetaMax = 0.17364817766693041;  // cap of the surface slope on near-vertical faces (docs/equations.md §5)
 };
 
 class VerticalResponse {

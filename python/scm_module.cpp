@@ -74,7 +74,7 @@ GDAL reads as the base surface. Per step: set_pose, set_twist, step(dt), then wr
              t.demOffset = demOffset, t.demZOffset = demZOffset;
              scm::ModelOptions o;
              o.footprint = footprintFrom(footprint);
-             o.soil.deposition = deposition, o.soil.erosion = erosion;
+             o.deformation.deposition = deposition, o.deformation.erosion = erosion;
              o.contact.bulldozing = bulldozing, o.contact.friction = friction;
              return scm::Simulation(scm::Simulation::readSoil(soil), t, o);
            }),

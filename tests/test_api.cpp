@@ -44,7 +44,7 @@ TEST(Api, GivesTheSameForcesAsTheEngineDrivenDirectly) {
   const int wheel = sim.addBody("wheel", scm::makeWheel(0.15, 0.1, 360, 10));
   scm::Model m = sim.model();
   scm::World w;
-  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 360, 10), 0.5, 0.01));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 360, 10), 0.5, 0.01));
   for (int k = 1; k <= 30; ++k) {
     const Eigen::Vector3d p(0.002 * k, 0.0, 0.15 - 0.0008 * k);
     const Eigen::Quaterniond q(Eigen::AngleAxisd(0.02 * k, Eigen::Vector3d::UnitY()));

@@ -1,11 +1,11 @@
-// The paper's verification (spec §8): bevameter force-sinkage curves and Bekker parameter
+// The paper's verification (docs/equations.md §8): bevameter force-sinkage curves and Bekker parameter
 // identification with the subcell footprint and the fine probe, at every resolution.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 
-#include "engine/bevameter.hpp"
+#include "scenarios/bevameter.hpp"
 #include "io/soil_json.hpp"
 
 namespace {
@@ -16,7 +16,7 @@ scm::Soil dlrA() { return scm::io::readSoilFile(std::string(SCM_SOURCE_DIR) + "/
 
 TEST(Bevameter, IdealCurveMatchesTheSpecReferenceValues) {
   const scm::Soil s = dlrA();
-  // spec §8: z = 0.01/0.02/0.05/0.10 m -> 91.9/142.2/253.2/391.9 N (D = 0.15 m).
+  // docs/equations.md §8: z = 0.01/0.02/0.05/0.10 m -> 91.9/142.2/253.2/391.9 N (D = 0.15 m).
   EXPECT_NEAR(scm::idealProbeForce(s, 0.15, 0.01), 91.9, 0.1);
   EXPECT_NEAR(scm::idealProbeForce(s, 0.15, 0.10), 391.9, 0.1);
   EXPECT_NEAR(scm::idealProbeForce(s, 0.30, 0.05), 843.7, 0.1);

@@ -1,4 +1,4 @@
-// kernels::centralityMoments / centralityPairwise (spec §4, eq (3)): the O(m) moment form,
+// kernels::centralityMoments / centralityPairwise (docs/equations.md §4, eq (3)): the O(m) moment form,
 // its closed form gamma_i = 1/2 (1 + |r_i - r_c|^2 / sigma^2), unit area-weighted mean, the
 // disc's 0.5 / 1.5, agreement with the O(m^2) reference and thread-count independence.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// kernels::contactForces (spec §4 eq (4), §5 eqs (5)-(7)) on hand-built footprints whose
+// kernels::contactForces (docs/equations.md §4 eq (4), §5 eqs (5)-(7)) on hand-built footprints whose
 // area, height, normal, undisturbed level and centrality are known, against the formulas
 // evaluated here; and a rigid wheel pressed into flat soil through the engine, against the
 // Bekker integral over the chord.
@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/body.hpp"
+#include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
 #include "engine/step.hpp"
@@ -25,7 +25,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// DLR soil simulant A (spec §9) with a cohesion, for the pressure terms.
+// DLR soil simulant A (docs/equations.md §9) with a cohesion, for the pressure terms.
 ContactSoil dlrA() {
   ContactSoil s;
   s.n = 0.63;
@@ -153,7 +153,7 @@ TEST(ContactForces, CentralityScalesPressure) {
   EXPECT_NEAR(r.total.force.z(), Fz, 1e-12 * Fz);
 }
 
-// Sinkage is measured from the undisturbed level h0 (spec §4), not from the current soil;
+// Sinkage is measured from the undisturbed level h0 (docs/equations.md §4), not from the current soil;
 // a node at or above h0 carries no pressure.
 TEST(ContactForces, SinkageFromUndisturbedLevel) {
   const double d = 0.01;
@@ -189,7 +189,7 @@ TEST(ContactForces, TiltedPlateCompactionComponent) {
     sc.rectangle(1, 1, 7, 5, [&](double x, double) { return -0.02 - 0.2 * (x - 0.3); }, nu);
     const ContactResult rn = sc.run(soil, only(false, false, PressureDirection::Normal));
     const double b = sc.ps.patches[0].bstar;
-    // cos 85 < cos 80: the surface area is capped at a / cos 80 (spec §5).
+    // cos 85 < cos 80: the surface area is capped at a / cos 80 (docs/equations.md §5).
     const double asOverA = 1.0 / std::max(std::cos(beta), std::cos(80 * kPi / 180));
     double sumPA = 0.0;
     for (std::uint32_t k : sc.ps.order) sumPA += bekker(soil, b, -sc.f.zcell[k]) * d * d;
@@ -348,7 +348,7 @@ TEST(ContactForces, FrictionOnSlantedFace) {
   EXPECT_NEAR(r.friction.force.dot(nu), 0.0, 1e-9 * expected.norm());  // tangential
 }
 
-// b* below b_min is raised to b_min (spec §4) and counted.
+// b* below b_min is raised to b_min (docs/equations.md §4) and counted.
 TEST(ContactForces, BMinClampIsCounted) {
   const double d = 0.005, z = 0.02;
   Scene sc(12, 6, d);
@@ -562,10 +562,10 @@ TEST(ContactForces, CylinderMatchesBekkerIntegral) {
     m.options.contact.direction = kernels::PressureDirection::Vertical;
     m.options.contact.bulldozing = false;
     m.options.contact.friction = false;
-    m.options.deformation = false;
+    m.options.deformation.enabled = false;
 
     World w;
-    w.addBody(Body("wheel", makeWheel(r, width, 512, 4), std::tan(m.soil.phi), 0.005));
+    addBody(m, w, BodyModel("wheel", makeWheel(r, width, 512, 4), std::tan(m.soil.phi), 0.005));
     Pose pose;
     pose.position = {0.0011, 0.0007, r - z0};  // axis off the grid nodes; lowest point at -z0
     w.bodies[0].setPose(pose);

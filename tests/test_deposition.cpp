@@ -1,4 +1,4 @@
-// Deposition (spec §6, eqs (8)-(11)): exact volume, agreement with a double-precision
+// Deposition (docs/equations.md §6, eqs (8)-(11)): exact volume, agreement with a double-precision
 // reference on both paths (direct sums and FFT), thread-count independence, direction of the
 // bulldozed soil, and a symmetric rim under pure vertical pressing.
 #include <gtest/gtest.h>

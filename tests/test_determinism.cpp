@@ -1,5 +1,5 @@
 // The same scene gives bit-identical forces and terrain on 1 and on 2 threads: every
-// reduction is ordered (spec §4-5, DEVELOPERS.md).
+// reduction is ordered (docs/equations.md §4-5, DEVELOPERS.md).
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -7,7 +7,7 @@
 #include <tuple>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/press.hpp"
+#include "scenarios/prescribed.hpp"
 #include "test_models.hpp"
 
 namespace {
@@ -23,21 +23,21 @@ Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
   m.options.footprint = method;
   scm::World w;
   // A plate tilted 20 degrees, dragged sideways and pressed down (friction, bulldozing).
-  w.addBody(scm::Body("plate", scm::makePlate(0.2, 0.1, 0.03, 0.005), 0.5, 0.005));
+  scm::addBody(m, w, scm::BodyModel("plate", scm::makePlate(0.2, 0.1, 0.03, 0.005), 0.5, 0.005));
   scm::Pose p;
   p.position = {-0.5, -0.4, 0.01};
   p.orientation = Eigen::AngleAxisd(20 * std::numbers::pi / 180, Eigen::Vector3d::UnitY());
   w.bodies[0].setPose(p);
   w.bodies[0].setTwist({Eigen::Vector3d(0.2, 0.05, -0.1), Eigen::Vector3d::Zero()});
   // A grousered wheel rolling at slip (several patches per step).
-  w.addBody(scm::Body("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
   scm::Pose q;
   q.position = {0.2, 0.3, 0.15};
   w.bodies[1].setPose(q);
   w.bodies[1].setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0, 0)});
   std::vector<scm::Trajectory> paths;
   for (const auto& b : w.bodies) paths.push_back(scm::Trajectory::constant(b.pose(), b.twist().linear, b.twist().angular));
-  const scm::PressResult r = scm::runPress(m, w, paths, 0.02, 25);
+  const scm::PrescribedResult r = scm::runPrescribed(m, w, paths, 0.02, 25);
   Trace out;
   for (const auto& series : r.series)
     for (const auto& s : series)
@@ -45,7 +45,7 @@ Trace dragPlateAndRollWheel(int threads, scm::kernels::FootprintMethod method) {
         out.values.push_back(s.wrench.force[k]);
         out.values.push_back(s.wrench.moment[k]);
       }
-  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+  w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
     out.soil.insert(out.soil.end(), {i, j, u});
   });
   return out;
@@ -70,28 +70,28 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalForcesAndTerrain) {
 }
 
 TEST(Determinism, BodiesFarApartStepAsIfAlone) {
-  // Bodies that share no soil (spec §7) must each get exactly what they get alone in the
+  // Bodies that share no soil (docs/equations.md §7) must each get exactly what they get alone in the
   // world, force for force and node for node.
   auto run = [](std::vector<int> which) {
     scm::Model m = scm::testing::drySandTerrain(0.005, 401, 401, -1.0, -1.0);
-    m.options.soil.erosion = false;  // erosion runs over the union of regions afterwards
+    m.options.deformation.erosion = false;  // erosion runs over the union of regions afterwards
     scm::World w;
     std::vector<scm::Trajectory> paths;
     for (int k : which) {
-      w.addBody(scm::Body("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
+      scm::addBody(m, w, scm::BodyModel("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
       scm::Pose p;
       p.position = {-0.4 + 0.8 * k, 0.1 * k, 0.15};
       w.bodies.back().setPose(p);
       w.bodies.back().setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0 + k, 0)});
       paths.push_back(scm::Trajectory::constant(p, w.bodies.back().twist().linear, w.bodies.back().twist().angular));
     }
-    const scm::PressResult r = scm::runPress(m, w, paths, 0.02, 20);
+    const scm::PrescribedResult r = scm::runPrescribed(m, w, paths, 0.02, 20);
     std::vector<std::vector<double>> forces(r.series.size());
     for (std::size_t b = 0; b < r.series.size(); ++b)
       for (const auto& s : r.series[b])
         for (int c = 0; c < 3; ++c) forces[b].insert(forces[b].end(), {s.wrench.force[c], s.wrench.moment[c]});
     std::int64_t units = 0, nodes = 0;
-    w.soil.forEachTouched([&](std::int64_t, std::int64_t, std::int32_t u) {
+    w.terrain.forEachTouched([&](std::int64_t, std::int64_t, std::int32_t u) {
       units += u;
       ++nodes;
     });

@@ -1,4 +1,4 @@
-// Erosion to the angle of repose (spec §6, eqs (12)-(13)): exact volume, converged slopes
+// Erosion to the angle of repose (docs/equations.md §6, eqs (12)-(13)): exact volume, converged slopes
 // within the limit, frozen nodes untouched, deterministic over threads; the active set of
 // tiles (only what changed is looked at, what is left carries over) in the kernel and in the
 // engine behind a rolling wheel.
@@ -11,7 +11,7 @@
 #include <random>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/press.hpp"
+#include "scenarios/prescribed.hpp"
 #include "kernels/erosion.hpp"
 #include "test_models.hpp"
 
@@ -310,12 +310,12 @@ namespace {
 scm::Model wheelModel(double d) { return scm::testing::dlrATerrain(d, 1.2, 0.5); }
 
 // A wheel (r 0.15 m, b 0.1 m) at slip 0.2, lowered 20 mm below touching, rolling along +x.
-scm::World rollWheel(const scm::Model& m, int steps) {
+scm::World rollWheel(scm::Model& m, int steps) {  // adds the wheel to m
   scm::World w;
-  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
   scm::Pose p;
   p.position = {-0.4, 0.0, 0.15};
-  scm::runPress(m, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05)},
+  scm::runPrescribed(m, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05)},
                 0.01, steps);
   return w;
 }
@@ -334,12 +334,12 @@ double steepestFree(const scm::Model& m, const scm::World& w) {
     return false;
   };
   double worst = 0.0;
-  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+  w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
     if (held(i, j)) return;
     for (auto [di, dj] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
       const std::int64_t ni = i + di, nj = j + dj;
       if (ni < 0 || nj < 0 || ni >= m.grid.nx || nj >= m.grid.ny || held(ni, nj)) continue;
-      worst = std::max(worst, std::abs(scm::HeightField::toMetres(u) - scm::HeightField::toMetres(w.soil.offset(ni, nj))));
+      worst = std::max(worst, std::abs(scm::HeightField::toMetres(u) - scm::HeightField::toMetres(w.terrain.offset(ni, nj))));
     }
   });
   return worst;
@@ -352,7 +352,7 @@ TEST(Erosion, EverySlopeTheWheelLeavesIsWithinTheLimit) {
   // near the wheel or far behind it, differ by more than dz_limit plus the tolerance. Only
   // seeding what changed (deposits, nodes let go of) must find every slope that needs it.
   scm::Model m = wheelModel(0.005);
-  m.options.soil.erosionMaxIterations = 1000000;
+  m.options.deformation.erosionMaxIterations = 1000000;
   const scm::World w = rollWheel(m, 300);
   const double limit = m.grid.spacing * std::tan(m.soil.repose);
   EXPECT_TRUE(w.erosion.converged);
@@ -367,8 +367,8 @@ TEST(Erosion, WhatAWheelLeavesUnsettledKeepsRelaxingAfterItLeaves) {
   // Two passes per step leave the rut walls unsettled; the wheel then rises clear of the soil
   // and the soil goes on settling from step to step, by itself, until nothing is over.
   scm::Model m = wheelModel(0.005);
-  m.options.soil.erosionMaxIterations = 2;
-  m.options.soil.erosionMargin = 1.0;  // reach the whole terrain
+  m.options.deformation.erosionMaxIterations = 2;
+  m.options.deformation.erosionMargin = 1.0;  // reach the whole terrain
   scm::World w = rollWheel(m, 200);
   ASSERT_FALSE(w.erosion.converged);
   const double limit = m.grid.spacing * std::tan(m.soil.repose);
@@ -376,7 +376,7 @@ TEST(Erosion, WhatAWheelLeavesUnsettledKeepsRelaxingAfterItLeaves) {
   up.position.z() += 1.0;
   int steps = 0;
   while (!w.erosion.converged && steps < 20000) {
-    scm::runPress(m, w, {scm::Trajectory::constant(up, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())}, 0.01, 1);
+    scm::runPrescribed(m, w, {scm::Trajectory::constant(up, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())}, 0.01, 1);
     ++steps;
   }
   std::printf("settled %d steps after the wheel rose\n", steps);
@@ -392,16 +392,16 @@ TEST(Erosion, OneAndTwoThreadsGiveTheSameRut) {
   auto run = [](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     scm::Model m = wheelModel(0.005);
-    m.options.soil.erosionTile = 2;
+    m.options.deformation.erosionTile = 2;
     scm::World w;
-    w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
     scm::Pose p;
     p.position = {-0.4, 0.0, 0.15};
-    const scm::PressResult r = scm::runPress(
+    const scm::PrescribedResult r = scm::runPrescribed(
         m, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05)},
         0.01, 150);
     std::vector<std::int64_t> soil;
-    w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) { soil.insert(soil.end(), {i, j, u}); });
+    w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) { soil.insert(soil.end(), {i, j, u}); });
     return std::pair{soil, r.erosionPasses};
   };
   const auto one = run(1), two = run(2);

@@ -1,4 +1,4 @@
-// Footprint geometry through the engine (spec §3, §4, §8): a flat bevameter probe of
+// Footprint geometry through the engine (docs/equations.md §3, §4, §8): a flat bevameter probe of
 // diameter 0.15 m pressed 0.02 m into flat soil. With the subcell method the area is
 // pi r^2 within 1 % and b* = r within 2 % at every grid offset and resolution; the columns
 // and rays baselines are measured and reported, not held to that bar. A 1-thread and a
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/body.hpp"
+#include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
 #include "engine/step.hpp"
@@ -27,7 +27,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDiameter = 0.15, kRadius = 0.5 * kDiameter, kSink = 0.02;
 
-// DLR soil simulant A (spec §9).
+// DLR soil simulant A (docs/equations.md §9).
 Soil dlrA() {
   Soil s;
   s.name = "DLR-A";
@@ -51,7 +51,7 @@ Model probeModel(kernels::FootprintMethod method, double d) {
   m.grid.ny = m.grid.nx;
   m.base = BaseSurface::flat(0.0);
   m.options.footprint = method;
-  m.options.deformation = false;
+  m.options.deformation.enabled = false;
   return m;
 }
 
@@ -65,9 +65,9 @@ struct Measured {
 // The probe (256 rim segments, interior spacing = grid spacing) with its bottom kSink below
 // the soil surface z = 0 and its centre at (cx, cy).
 Measured pressProbe(kernels::FootprintMethod method, double d, double cx, double cy) {
-  const Model m = probeModel(method, d);
+  Model m = probeModel(method, d);
   World w;
-  w.addBody(Body("probe", makeProbe(kDiameter, 0.05, 256, d), std::tan(m.soil.phi), 0.005));
+  addBody(m, w, BodyModel("probe", makeProbe(kDiameter, 0.05, 256, d), std::tan(m.soil.phi), 0.005));
   Pose pose;
   pose.position = {cx, cy, -kSink};
   w.bodies[0].setPose(pose);
@@ -116,7 +116,7 @@ void report(const char* method, double d, int offset, double cx, double cy, cons
   ::testing::Test::RecordProperty(key(method, "bstar_err", d, offset), std::to_string(bstarError(r)));
 }
 
-// The ideal flat-probe force F = pi r^2 (kc/r + kphi) z^n (spec §8; 142.2 N at 0.02 m).
+// The ideal flat-probe force F = pi r^2 (kc/r + kphi) z^n (docs/equations.md §8; 142.2 N at 0.02 m).
 double idealForce() {
   const Soil s = dlrA();
   return kPi * kRadius * kRadius * (s.kc / kRadius + s.kphi) * std::pow(kSink, s.n);
@@ -187,7 +187,7 @@ TEST(Footprint, BaselinesAtSpacingsReported) {
   }
 }
 
-// Far from the terrain origin the footprint is the same (spec §3: rays are formed in the
+// Far from the terrain origin the footprint is the same (docs/equations.md §3: rays are formed in the
 // body's frame, cell areas about a local origin).
 TEST(Footprint, SubcellFarFromOrigin) {
   const double d = 0.01;
@@ -196,7 +196,7 @@ TEST(Footprint, SubcellFarFromOrigin) {
   m.grid.x0 = 20000.0 - 0.6;  // 20 km out: float32 would have 2 mm steps there
   m.grid.y0 = -15000.0 - 0.6;
   World w;
-  w.addBody(Body("probe", makeProbe(kDiameter, 0.05, 256, d), 0.5, 0.005));
+  addBody(m, w, BodyModel("probe", makeProbe(kDiameter, 0.05, 256, d), 0.5, 0.005));
   Pose pose;
   pose.position = {20000.0013, -14999.9993, -kSink};
   w.bodies[0].setPose(pose);

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/bevameter.hpp"
-#include "engine/body.hpp"
+#include "scenarios/bevameter.hpp"
+#include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
 #include "engine/step.hpp"
@@ -33,7 +33,7 @@ Model flatGrid(double d, double half = 0.6) {
   m.grid.spacing = d;
   m.grid.x0 = m.grid.y0 = -half;
   m.grid.nx = m.grid.ny = std::int64_t(std::llround(2 * half / d)) + 1;
-  m.options.deformation = false;
+  m.options.deformation.enabled = false;
   return m;
 }
 
@@ -46,7 +46,7 @@ struct Traced {
 Traced trace(const Model& m, World& w) {
   detectFootprint(m, w, 0);
   Traced t;
-  t.report = kernels::tracedAreas(w.bodies[0].caster(), w.bodies[0].rayFrame(), w.bodies[0].surface(),
+  t.report = kernels::tracedAreas(m.bodies[0].caster(), w.bodies[0].rayFrame(), m.bodies[0].surface(),
                                   w.scratch[0].field, w.scratch[0].trace);
   for (std::size_t n = 0; n < w.scratch[0].field.win.size(); ++n) {
     t.area += w.scratch[0].field.area[n];
@@ -57,11 +57,11 @@ Traced trace(const Model& m, World& w) {
 
 // The same definition of the footprint, {zb < h} with h bilinear between the nodes, sampled
 // at S x S points per dual cell with one ray each: the reference for curved bodies [m^2].
-double sampledArea(const World& w, int S) {
+double sampledArea(const Model& m, const World& w, int S) {
   const kernels::FootprintField& f = w.scratch[0].field;
   const kernels::Window& W = f.win;
-  const Body& body = w.bodies[0];
-  const kernels::RayFrame fr = body.rayFrame();
+  const BodyModel& body = m.bodies[0];
+  const kernels::RayFrame fr = w.bodies[0].rayFrame();
   const float oz = fr.originZ(), tfar = fr.tfar();
   double area = 0.0;
   for (int lj = 0; lj < W.ny; ++lj)
@@ -70,7 +70,7 @@ double sampledArea(const World& w, int S) {
         for (int a = 0; a < S; ++a) {
           const double x = W.x(li) + ((a + 0.5) / S - 0.5) * W.d, y = W.y(lj) + ((b + 0.5) / S - 0.5) * W.d;
           std::int32_t prim;
-          const float t = body.caster().castUp1(float(x - fr.position.x()), float(y - fr.position.y()), oz, tfar, &prim);
+          const float t = body.caster().castUp1(fr.rotation, float(x - fr.position.x()), float(y - fr.position.y()), oz, tfar, &prim);
           if (prim < 0) continue;
           const double u = std::clamp((x - W.x0) / W.d, 0.0, W.nx - 1.0), v = std::clamp((y - W.y0) / W.d, 0.0, W.ny - 1.0);
           const int i = std::min(int(u), W.nx - 2), j = std::min(int(v), W.ny - 2);
@@ -91,10 +91,10 @@ TEST(FootprintTraced, ProbeIsItsMeshPolygonAtAnyOffsetAndTurn) {
     for (double d : {0.005, 0.0075, 0.01}) {
       // The 256-gon's own area and perimeter, the section of the probe at the soil surface.
       const double R = 0.5 * D, area = 0.5 * rim * R * R * std::sin(2 * kPi / rim), length = 2 * rim * R * std::sin(kPi / rim);
-      const Model m = flatGrid(d);
+      Model m = flatGrid(d);
       for (int k = 0; k < 8; ++k) {
         World w;
-        w.addBody(Body("probe", makeProbe(D, 0.05, rim, d), 0.5, 0.005));
+        addBody(m, w, BodyModel("probe", makeProbe(D, 0.05, rim, d), 0.5, 0.005));
         Pose p;
         p.position = {d * unit(random), d * unit(random), -0.02};
         p.orientation = Eigen::AngleAxisd(kPi * unit(random), Eigen::Vector3d::UnitZ());
@@ -116,9 +116,9 @@ TEST(FootprintTraced, ProbeIsItsMeshPolygonAtAnyOffsetAndTurn) {
 // through nodes, whose rays are in or out by a rounding.
 TEST(FootprintTraced, ProbeCentredOnANodeWithRimVerticesOnNodes) {
   for (double d : {0.005, 0.0025}) {
-    const Model m = flatGrid(d);
+    Model m = flatGrid(d);
     World w;
-    w.addBody(Body("probe", makeProbe(0.10, 0.05, 256, d), 0.5, 0.005));
+    addBody(m, w, BodyModel("probe", makeProbe(0.10, 0.05, 256, d), 0.5, 0.005));
     Pose p;
     p.position = {0.0, 0.0, -0.02};
     w.bodies[0].setPose(p);
@@ -133,16 +133,16 @@ TEST(FootprintTraced, ProbeCentredOnANodeWithRimVerticesOnNodes) {
 // runs (the rim under the soil) and zero lines (the bottom face crossing the surface).
 TEST(FootprintTraced, TiltedProbeAgreesWithSampling) {
   const double d = 0.01;
-  const Model m = flatGrid(d);
+  Model m = flatGrid(d);
   World w;
-  w.addBody(Body("probe", makeProbe(0.20, 0.05, 256, d), 0.5, 0.005));
+  addBody(m, w, BodyModel("probe", makeProbe(0.20, 0.05, 256, d), 0.5, 0.005));
   Pose p;
   p.position = {0.0031, -0.0017, -0.004};
   p.orientation = Eigen::AngleAxisd(0.08, Eigen::Vector3d(1, 2, 0).normalized());
   w.bodies[0].setPose(p);
   const Traced t = trace(m, w);
   ASSERT_TRUE(t.report.ok) << t.report.failure;
-  const double reference = sampledArea(w, 60);
+  const double reference = sampledArea(m, w, 60);
   std::printf("tilted probe: traced %.7g m^2, sampled %.7g m^2 (%+.2g)\n", t.area, reference, t.area / reference - 1);
   EXPECT_GT(t.area, 0.2 * kPi * 0.01);  // partly out of the soil: not the whole face
   EXPECT_LT(t.area, 0.9 * kPi * 0.01);
@@ -156,15 +156,15 @@ TEST(FootprintTraced, WheelAgreesWithSamplingOnFlatAndRoughSoil) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (double rough : {0.0, 0.0005}) {
     const double d = 0.01;
-    const Model m = flatGrid(d);
+    Model m = flatGrid(d);
     for (int k = 0; k < 3; ++k) {
       World w;
-      w.addBody(Body("wheel", makeWheel(0.15, 0.1, 360, 10), 0.5, 0.005));
+      addBody(m, w, BodyModel("wheel", makeWheel(0.15, 0.1, 360, 10), 0.5, 0.005));
       if (rough > 0)
         for (std::int64_t j = 0; j < m.grid.ny; ++j)
           for (std::int64_t i = 0; i < m.grid.nx; ++i)
             if (std::abs(m.grid.x(i)) < 0.25 && std::abs(m.grid.y(j)) < 0.12)
-              w.soil.setOffset(i, j, HeightField::toUnits(rough * unit(random)));
+              w.terrain.setOffset(i, j, HeightField::toUnits(rough * unit(random)));
       Pose p;
       p.position = {0.01 * unit(random), 0.01 * unit(random), 0.13};
       p.orientation = Eigen::AngleAxisd(3.0 * unit(random), Eigen::Vector3d::UnitY()) *
@@ -172,7 +172,7 @@ TEST(FootprintTraced, WheelAgreesWithSamplingOnFlatAndRoughSoil) {
       w.bodies[0].setPose(p);
       const Traced t = trace(m, w);
       ASSERT_TRUE(t.report.ok) << "rough " << rough << " pose " << k << " failure " << t.report.failure;
-      const double reference = sampledArea(w, 40);
+      const double reference = sampledArea(m, w, 40);
       std::printf("wheel, rough %.4f m, pose %d: traced %.7g m^2, sampled %.7g m^2 (%+.2g)\n", rough, k, t.area,
                   reference, t.area / reference - 1);
       EXPECT_NEAR(t.area / reference, 1.0, 1e-3);
@@ -186,13 +186,13 @@ TEST(FootprintTraced, WheelAgreesWithSamplingOnFlatAndRoughSoil) {
 // within its square, whose area is an integral over x of a closed-form length.
 TEST(FootprintTraced, PlateOverASaddleCoversTheExactHyperbolicArea) {
   const double d = 0.01, c = 2.0, z0 = 0.002, L = 0.1, k = z0 / c;
-  const Model m = flatGrid(d);
+  Model m = flatGrid(d);
   World w;
-  w.addBody(Body("plate", makePlate(2 * L, 2 * L, 0.02, 0.0125), 0.5, 0.005));
+  addBody(m, w, BodyModel("plate", makePlate(2 * L, 2 * L, 0.02, 0.0125), 0.5, 0.005));
   for (std::int64_t j = 0; j < m.grid.ny; ++j)
     for (std::int64_t i = 0; i < m.grid.nx; ++i)
       if (std::abs(m.grid.x(i)) < 0.2 && std::abs(m.grid.y(j)) < 0.2)
-        w.soil.setOffset(i, j, HeightField::toUnits(c * m.grid.x(i) * m.grid.y(j)));
+        w.terrain.setOffset(i, j, HeightField::toUnits(c * m.grid.x(i) * m.grid.y(j)));
   const double centres[3][2] = {{0.0013, 0.0007}, {-0.0041, 0.0029}, {0.0077, -0.0052}};
   for (const auto& ctr : centres) {
     Pose p;
@@ -227,7 +227,7 @@ TEST(FootprintTraced, HiddenPartsFallBackToTheSampledLattice) {
   const double d = 0.01;
   Model m = flatGrid(d);
   World w;
-  w.addBody(Body("grousers", makeGrouserWheel(0.15, 0.1, 360, 1, 8, 0.01, 0.02), 0.5, 0.005));
+  addBody(m, w, BodyModel("grousers", makeGrouserWheel(0.15, 0.1, 360, 1, 8, 0.01, 0.02), 0.5, 0.005));
   Pose p;
   p.position = {0.0013, 0.0007, 0.15 - 0.005};  // rim 5 mm deep, grouser tips 15 mm
   w.bodies[0].setPose(p);
@@ -294,7 +294,7 @@ TEST(FootprintWindow, HoldsEveryNodeTheBodyPressesAtAnyTurnOnARollingBase) {
     for (int i = 0; i < g.nx; ++i) g.z.push_back(0.03 * std::sin(1.3 * i + 0.7 * j));
   m.base = BaseSurface::dem(g);
   World w;
-  w.addBody(Body("wheel", makeWheel(0.15, 0.1, 360, 1), 0.5, 0.005));
+  addBody(m, w, BodyModel("wheel", makeWheel(0.15, 0.1, 360, 1), 0.5, 0.005));
   std::size_t smaller = 0;
   for (int k = 0; k < 24; ++k) {
     Pose p;
@@ -309,8 +309,8 @@ TEST(FootprintWindow, HoldsEveryNodeTheBodyPressesAtAnyTurnOnARollingBase) {
     const Eigen::Vector3d lo = w.bodies[0].worldLower(), hi = w.bodies[0].worldUpper();
     kernels::FootprintField full;
     full.resize(windowFor(m.grid, lo.x(), lo.y(), hi.x(), hi.y(), 1));
-    gatherHeights(m.grid, m.base, w.soil, full.win, w.scratch[0].units, full.h, full.h0);
-    kernels::castNodeRays(w.bodies[0].caster(), w.bodies[0].rayFrame(), full);
+    gatherHeights(m.grid, m.base, w.terrain, full.win, w.scratch[0].units, full.h, full.h0);
+    kernels::castNodeRays(m.bodies[0].caster(), w.bodies[0].rayFrame(), full);
     std::size_t pressed = 0;
     for (int lj = 0; lj < full.win.ny; ++lj)
       for (int li = 0; li < full.win.nx; ++li) {

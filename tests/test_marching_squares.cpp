@@ -1,4 +1,4 @@
-// kernels::cutCell: the inside part of one square cell (marching squares, spec §3).
+// kernels::cutCell: the inside part of one square cell (marching squares, docs/equations.md §3).
 // Every one of the 16 corner cases, both saddle resolutions, and straight cuts whose area
 // and length are known by hand.
 #include <gtest/gtest.h>

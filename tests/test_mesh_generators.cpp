@@ -1,4 +1,4 @@
-// Generated contact bodies (engine/mesh_generators.hpp, spec §2): closed where their
+// Generated contact bodies (engine/mesh_generators.hpp, docs/equations.md §2): closed where their
 // construction allows it, wound outwards (positive signed volume, consistent edges), with
 // the enclosed volume of the shape they stand for; and validateMesh's rejections.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 #pragma once
-// The soil and terrain most tests run on: the spec's dry sand (§8) on a flat grid.
+// The soil and terrain most tests run on: dry sand (docs/equations.md §8) on a flat grid.
 #include <cstdint>
 #include <numbers>
 
@@ -7,7 +7,7 @@
 
 namespace scm::testing {
 
-// Dry sand (spec §8): n 1.1, kc 990 N/m^(n+1), kphi 1528430 N/m^(n+2), c 1040 Pa, phi 28 deg
+// Dry sand (docs/equations.md §8): n 1.1, kc 990 N/m^(n+1), kphi 1528430 N/m^(n+2), c 1040 Pa, phi 28 deg
 // (repose the same), Janosi-Hanamoto K 0.025 m.
 inline Soil drySand() {
   Soil s;
@@ -50,7 +50,7 @@ inline Model dlrATerrain(double d, double lx, double ly) {
   return m;
 }
 
-// The slowly rolling wheel of the rig's Bekker checks (spec §8): dry sand on a 1.2 x 0.4 m
+// The slowly rolling wheel of the rig's Bekker checks (docs/equations.md §8): dry sand on a 1.2 x 0.4 m
 // terrain of spacing d [m] (x from -0.3 m), displacement only (no deposition or erosion), and
 // with bekkerAssumptions uniform centrality, no friction and no bulldozing.
 inline Model bekkerWheelTerrain(double d, bool bekkerAssumptions = true) {
@@ -60,8 +60,8 @@ inline Model bekkerWheelTerrain(double d, bool bekkerAssumptions = true) {
     m.options.contact.friction = false;
     m.options.contact.bulldozing = false;
   }
-  m.options.soil.deposition = false;
-  m.options.soil.erosion = false;
+  m.options.deformation.deposition = false;
+  m.options.deformation.erosion = false;
   return m;
 }
 

@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/body.hpp"
+#include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
 #include "engine/step.hpp"
@@ -36,17 +36,17 @@ TEST(NodeRayWalk, ConvexPositionOfGeneratedMeshes) {
 // float rounding, the same inside flag unless the soil is within rounding of the body.
 void expectSameAsEmbree(const World& w, const Model& m, const kernels::NodeRayHints& hints, kernels::NodeRayReport* rep,
                         const char* what, int pose) {
-  const Body& body = w.bodies[0];
-  const Eigen::Vector3d lo = body.worldLower(), hi = body.worldUpper();
+  const BodyModel& body = m.bodies[0];
+  const Eigen::Vector3d lo = w.bodies[0].worldLower(), hi = w.bodies[0].worldUpper();
   kernels::FootprintField ref, fast;
   ref.resize(windowFor(m.grid, lo.x(), lo.y(), hi.x(), hi.y(), 1));
   fast.resize(ref.win);
   std::vector<std::int64_t> units;
-  gatherHeights(m.grid, m.base, w.soil, ref.win, units, ref.h, ref.h0);
+  gatherHeights(m.grid, m.base, w.terrain, ref.win, units, ref.h, ref.h0);
   fast.h = ref.h, fast.h0 = ref.h0;
-  const kernels::NodeRayReport none = kernels::castNodeRays(body.caster(), body.rayFrame(), ref);
+  const kernels::NodeRayReport none = kernels::castNodeRays(body.caster(), w.bodies[0].rayFrame(), ref);
   EXPECT_EQ(none.walked, 0u);
-  *rep = kernels::castNodeRays(body.caster(), body.rayFrame(), fast, &body.surface(), &hints);
+  *rep = kernels::castNodeRays(body.caster(), w.bodies[0].rayFrame(), fast, &body.surface(), &hints);
   EXPECT_EQ(rep->walked + rep->cast + rep->outside, ref.win.size());
   for (std::size_t n = 0; n < ref.win.size(); ++n) {
     ASSERT_EQ(ref.prim[n] >= 0, fast.prim[n] >= 0) << what << " pose " << pose << " node " << n;
@@ -72,17 +72,17 @@ Model squareGrid(double d) {
   m.grid.spacing = d;
   m.grid.x0 = m.grid.y0 = -0.5;
   m.grid.nx = m.grid.ny = std::int64_t(std::llround(1.0 / d)) + 1;
-  m.options.deformation = false;
+  m.options.deformation.enabled = false;
   return m;
 }
 
 TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
-  const Model m = squareGrid(0.005);
+  Model m = squareGrid(0.005);
   World w;
-  w.addBody(Body("wheel", makeWheel(0.15, 0.1, 360, 1), 0.5, 0.005));
-  ASSERT_TRUE(w.bodies[0].surface().convex);
+  addBody(m, w, BodyModel("wheel", makeWheel(0.15, 0.1, 360, 1), 0.5, 0.005));
+  ASSERT_TRUE(m.bodies[0].surface().convex);
   std::mt19937 rng(7);
-  std::uniform_int_distribution<std::int32_t> anyTriangle(-1, std::int32_t(w.bodies[0].mesh().triangles.size()) - 1);
+  std::uniform_int_distribution<std::int32_t> anyTriangle(-1, std::int32_t(m.bodies[0].mesh().triangles.size()) - 1);
   kernels::NodeRayHints last;  // the last pose's triangles, as the footprint stage keeps them
   std::size_t walked = 0, nodes = 0;
   for (int k = 0; k < 40; ++k) {
@@ -94,6 +94,7 @@ TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
     p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.003 * k, Eigen::Vector3d::UnitY())) *
                     Eigen::Quaterniond(Eigen::AngleAxisd(0.02 * (k % 4), Eigen::Vector3d::UnitZ()));
     w.bodies[0].setPose(p);
+    kinematics(m.bodies[0], w.bodies[0]);  // the bounds for this pose (step() would do it)
     kernels::NodeRayReport rep;
     expectSameAsEmbree(w, m, last, &rep, "last pose's hints", k);
     if (k > 0 && k % 10 != 9) walked += rep.walked, nodes += rep.walked + rep.cast + rep.outside;
@@ -107,8 +108,8 @@ TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
     kernels::FootprintField f;
     f.resize(windowFor(m.grid, lo.x(), lo.y(), hi.x(), hi.y(), 1));
     std::vector<std::int64_t> units;
-    gatherHeights(m.grid, m.base, w.soil, f.win, units, f.h, f.h0);
-    kernels::castNodeRays(w.bodies[0].caster(), w.bodies[0].rayFrame(), f);
+    gatherHeights(m.grid, m.base, w.terrain, f.win, units, f.h, f.h0);
+    kernels::castNodeRays(m.bodies[0].caster(), w.bodies[0].rayFrame(), f);
     last.win = f.win;
     last.prim = f.prim;
   }
@@ -120,9 +121,9 @@ TEST(NodeRayWalk, SameAsEmbreeForAnyHintsOnARollingWheel) {
 }
 
 TEST(NodeRayWalk, NonConvexMeshesAlwaysUseEmbree) {
-  const Model m = squareGrid(0.01);
+  Model m = squareGrid(0.01);
   World w;
-  w.addBody(Body("grousers", makeGrouserWheel(0.15, 0.1, 360, 1, 12, 0.01, 0.005), 0.5, 0.005));
+  addBody(m, w, BodyModel("grousers", makeGrouserWheel(0.15, 0.1, 360, 1, 12, 0.01, 0.005), 0.5, 0.005));
   Pose p;
   p.position = {0.0, 0.0, 0.13};
   w.bodies[0].setPose(p);

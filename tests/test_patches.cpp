@@ -1,5 +1,5 @@
 // kernels::labelPatches: 4-connected footprint patches numbered in scan order, with their
-// area A, contour U and b* = 2A/U (spec §3, §4).
+// area A, contour U and b* = 2A/U (docs/equations.md §3, §4).
 #include <gtest/gtest.h>
 
 #include <algorithm>

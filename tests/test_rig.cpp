@@ -1,4 +1,4 @@
-// The single-wheel rig against Bekker's static sinkage of a rigid wheel (spec §8), and the
+// The single-wheel rig against Bekker's static sinkage of a rigid wheel (docs/equations.md §8), and the
 // stability of the carriage integration across time steps.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/rig.hpp"
+#include "scenarios/rig.hpp"
 #include "engine/step.hpp"
 #include "test_models.hpp"
 
@@ -63,9 +63,9 @@ struct Roll {
 
 Settled roll(const Roll& o) {
   const double d = o.d;
-  const scm::Model m = scm::testing::bekkerWheelTerrain(d, o.bekkerAssumptions);
+  scm::Model m = scm::testing::bekkerWheelTerrain(d, o.bekkerAssumptions);
   scm::World w;
-  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
   scm::RigSpec rig;
   rig.mass = o.mass;
   rig.gravity = 9.81;
@@ -111,7 +111,7 @@ Settled rollSlowly(double d, double dt, bool bekkerAssumptions, double duration 
 }  // namespace
 
 TEST(Rig, ReferenceSinkagesAreTheSpecValues) {
-  // spec §8: z0 = 19.75 mm by the formula, 19.69 mm with the exact circular geometry.
+  // docs/equations.md §8: z0 = 19.75 mm by the formula, 19.69 mm with the exact circular geometry.
   EXPECT_NEAR(bekkerFormulaSinkage(drySand(), 100, 0.15, 0.1), 0.01975, 0.00005);
   EXPECT_NEAR(bekkerExactSinkage(drySand(), 100, 0.15, 0.1), 0.01969, 0.00005);
 }
@@ -203,16 +203,18 @@ TEST(Rig, TowedWheelFindsItsSpinAndNeedsPulling) {
     scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.3, -0.2);
     m.options.contact.frictionModel = model;
     scm::World w;
-    w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
     scm::RigSpec rig;
     rig.mass = 100 / 9.81;
     rig.speed = 0.1;
     rig.startX = -0.1;
     rig.spin = scm::RigSpin::Towed;
     for (double dt : {0.01, 0.001}) {
+      scm::Model fm = m;  // the same terrain, with a body of its own
+      fm.bodies.clear();
       scm::World fresh;
-      fresh.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
-      const auto series = scm::runRig(m, fresh, rig, dt, int(std::lround(6.0 / dt)));
+      scm::addBody(fm, fresh, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+      const auto series = scm::runRig(fm, fresh, rig, dt, int(std::lround(6.0 / dt)));
       double pull = 0, torque = 0, slip = 0, count = 0;
       for (const auto& s : series)
         if (s.time >= 4.0) {
@@ -236,17 +238,17 @@ TEST(Rig, TowedWheelFindsItsSpinAndNeedsPulling) {
 TEST(Rig, WheelPressedWithoutRollingSinksLessThanARollingOne) {
   // A wheel only pressed down (quasi-static, no rolling) has two-sided contact: front and
   // rear arcs both carry load, so it needs less sinkage than the rolling wheel, whose rear
-  // arc meets soil it has already pressed (spec §8). Its reference is Bekker's law on both
+  // arc meets soil it has already pressed (docs/equations.md §8). Its reference is Bekker's law on both
   // arcs: each carries W/2. Bekker's assumptions as above; lowered 0.02 mm per step.
   const double W = 100, r = 0.15, b = 0.1, d = 0.005;
   scm::Model m = scm::testing::drySandTerrain(d, 121, 81, -0.3, -0.2);
   m.options.centrality = scm::kernels::Centrality::Uniform;
   m.options.contact.friction = false;
   m.options.contact.bulldozing = false;
-  m.options.soil.deposition = false;
-  m.options.soil.erosion = false;
+  m.options.deformation.deposition = false;
+  m.options.deformation.erosion = false;
   scm::World w;
-  w.addBody(scm::Body("wheel", scm::makeWheel(r, b, 720, 20), std::tan(m.soil.phi), 0.005));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(r, b, 720, 20), std::tan(m.soil.phi), 0.005));
   const double dz = 2e-5, dt = 0.01;
   double pressed = -1, before = 0, fzBefore = 0;
   for (int k = 1; k <= 2000 && pressed < 0; ++k) {
@@ -281,7 +283,7 @@ TEST(Rig, TorqueDrivenWheelFindsTheSlipOfItsTorque) {
   rig.startX = -0.1;
   auto steady = [&](const scm::RigSpec& r) {
     scm::World w;
-    w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
     double pull = 0, torque = 0, slip = 0, count = 0, early[2] = {1, -1}, late[2] = {1, -1};
     // A torque-driven wheel's slip oscillates slowly about its mean (the shear answers a change
     // of slip only once the soil has passed under the contact), so a long window.

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/slip_sweep.hpp"
+#include "scenarios/slip_sweep.hpp"
 #include "test_models.hpp"
 
 namespace {

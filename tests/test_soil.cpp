@@ -84,7 +84,7 @@ TEST(Soil, ValidateRejectsNaNDirectly) {
   s.kphi = 1;
   s.n = std::numeric_limits<double>::quiet_NaN();
   try {
-    scm::validateSoil(s, "here");
+    scm::validateSoil(s);
     FAIL();
   } catch (const scm::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();

@@ -1,4 +1,4 @@
-// Plastic soil deformation end to end (spec §6): exact volume over long runs, the switches
+// Plastic soil deformation end to end (docs/equations.md §6): exact volume over long runs, the switches
 // really switch, bulldozed soil goes ahead of a raked blade.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/press.hpp"
+#include "scenarios/prescribed.hpp"
 #include "test_models.hpp"
 
 namespace {
@@ -21,9 +21,9 @@ scm::Trajectory rollingWheel(double x0, double speed) {
   return scm::Trajectory::lowered(p, {speed, 0, 0}, {0, scm::drivenWheelOmega(0.15, speed, 0.2), 0}, 0.13, 0.05);
 }
 
-scm::World wheelWorld() {
+scm::World wheelWorld(scm::Model& m) {
   scm::World w;
-  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
   return w;
 }
 
@@ -33,11 +33,11 @@ double cellVolume(const scm::Model& m) { return m.grid.spacing * m.grid.spacing 
 double steepestSlope(const scm::Model& m, const scm::World& w) {
   double worst = 0.0;
   const auto& f = w.scratch[0].field;
-  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+  w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
     const std::int64_t li = i - f.win.i0, lj = j - f.win.j0;
     if (li >= -2 && lj >= -2 && li < f.win.nx + 2 && lj < f.win.ny + 2) return;  // near the body
     for (auto [di, dj] : {std::pair{1, 0}, std::pair{0, 1}}) {
-      const double dz = scm::HeightField::toMetres(u) - scm::HeightField::toMetres(w.soil.offset(i + di, j + dj));
+      const double dz = scm::HeightField::toMetres(u) - scm::HeightField::toMetres(w.terrain.offset(i + di, j + dj));
       worst = std::max(worst, std::abs(dz));
     }
   });
@@ -50,10 +50,10 @@ double steepestSlope(const scm::Model& m, const scm::World& w) {
 TEST(SoilDeformation, VolumeIsExactOverTenThousandSteps) {
   // 10 000 steps: a wheel rolling 10 m on a 1 cm grid with deposition and erosion on.
   scm::Model m = dlrA(0.01, 11.0, 0.6);
-  scm::World w = wheelWorld();
-  const scm::PressResult r = scm::runPress(m, w, {rollingWheel(-5.2, 0.1)}, 0.01, 10000);
+  scm::World w = wheelWorld(m);
+  const scm::PrescribedResult r = scm::runPrescribed(m, w, {rollingWheel(-5.2, 0.1)}, 0.01, 10000);
   ASSERT_EQ(r.series[0].size(), 10000u);
-  const double change = double(w.soil.sumUnits()) * cellVolume(m);
+  const double change = double(w.terrain.sumUnits()) * cellVolume(m);
   std::printf("10 000 steps: displaced %.6g m^3, deposited %.6g m^3, eroded (moved) %.6g m^3, total change %.3g m^3\n",
               w.displacedTotal, w.depositedTotal, w.erodedMovedTotal, change);
   EXPECT_GT(w.displacedTotal, 0.01);
@@ -65,11 +65,11 @@ TEST(SoilDeformation, VolumeIsExactOverTenThousandSteps) {
 
 TEST(SoilDeformation, DeformationOffLeavesTheTerrainUntouched) {
   scm::Model m = dlrA(0.005, 1.2, 0.5);
-  m.options.deformation = false;
-  scm::World w = wheelWorld();
-  const scm::PressResult r = scm::runPress(m, w, {rollingWheel(-0.4, 0.1)}, 0.01, 300);
+  m.options.deformation.enabled = false;
+  scm::World w = wheelWorld(m);
+  const scm::PrescribedResult r = scm::runPrescribed(m, w, {rollingWheel(-0.4, 0.1)}, 0.01, 300);
   EXPECT_GT(r.series[0].back().wrench.force.z(), 0.0);  // the wheel still carries load
-  EXPECT_EQ(w.soil.touchedNodes(), 0u);
+  EXPECT_EQ(w.terrain.touchedNodes(), 0u);
   EXPECT_EQ(w.displacedTotal, 0.0);
 }
 
@@ -77,10 +77,10 @@ TEST(SoilDeformation, ErosionOffLeavesSteeperSlopes) {
   double slope[2];
   for (int on = 0; on < 2; ++on) {
     scm::Model m = dlrA(0.005, 1.2, 0.5);
-    m.options.soil.erosion = on == 1;
-    m.options.soil.erosionMaxIterations = 400;
-    scm::World w = wheelWorld();
-    scm::runPress(m, w, {rollingWheel(-0.4, 0.1)}, 0.01, 500);
+    m.options.deformation.erosion = on == 1;
+    m.options.deformation.erosionMaxIterations = 400;
+    scm::World w = wheelWorld(m);
+    scm::runPrescribed(m, w, {rollingWheel(-0.4, 0.1)}, 0.01, 500);
     slope[on] = steepestSlope(m, w);
     if (on == 1) {
       const double limit = m.grid.spacing * std::tan(m.soil.repose);
@@ -95,20 +95,20 @@ TEST(SoilDeformation, ErosionOffLeavesSteeperSlopes) {
 TEST(SoilDeformation, RakedBladePushesMostSoilAhead) {
   // A blade 40 degrees from vertical pushed along +x, 30 mm deep, m = 5.
   scm::Model m = dlrA(0.005, 1.2, 0.6);
-  m.options.soil.exponent = 5;
-  m.options.soil.erosion = false;
+  m.options.deformation.exponent = 5;
+  m.options.deformation.erosion = false;
   scm::World w;
-  w.addBody(scm::Body("blade", scm::makePlate(0.02, 0.3, 0.2, 0.005), 0.46, 0.005));
+  scm::addBody(m, w, scm::BodyModel("blade", scm::makePlate(0.02, 0.3, 0.2, 0.005), 0.46, 0.005));
   std::vector<scm::Keyframe> keys(3);
   const Eigen::Quaterniond rake(Eigen::AngleAxisd(40 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()));
   keys[0] = {0.0, {-0.3, 0, 0.0}, rake};
   keys[1] = {1.0, {-0.25, 0, -0.03}, rake};
   keys[2] = {6.0, {0.0, 0, -0.03}, rake};
-  scm::runPress(m, w, {scm::Trajectory::keyframes(keys)}, 0.01, 600);
+  scm::runPrescribed(m, w, {scm::Trajectory::keyframes(keys)}, 0.01, 600);
   const double front = w.bodies[0].worldUpper().x();
   std::int64_t ahead = 0, behind = 0;
   // Heaped soil in the blade's own lane (|y| < 0.12 m; the side berms are not bulldozed soil).
-  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+  w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
     if (u > 0 && std::abs(m.grid.y(j)) < 0.12) (m.grid.x(i) > front - 0.05 ? ahead : behind) += u;
   });
   std::printf("blade: %.1f %% of the heaped soil in its lane ahead of it\n", 100.0 * double(ahead) / double(ahead + behind));
@@ -120,23 +120,23 @@ TEST(SoilDeformation, ProbePressedOnANodeLeavesASymmetricRim) {
   // the mirror images x -> -x, y -> -y and the transpose, up to the cumulative rounding
   // (at most one 10 nm unit per footprint node).
   scm::Model m = dlrA(0.01, 0.6, 0.6);  // node (30, 30) at the origin
-  m.options.soil.erosion = false;
+  m.options.deformation.erosion = false;
   scm::World w;
-  w.addBody(scm::Body("probe", scm::makeProbe(0.15, 0.05, 256, 0.005), 0.46, 0.005));
+  scm::addBody(m, w, scm::BodyModel("probe", scm::makeProbe(0.15, 0.05, 256, 0.005), 0.46, 0.005));
   scm::Pose p;
   p.position = {0, 0, 0};
-  const scm::PressResult r =
-      scm::runPress(m, w, {scm::Trajectory::constant(p, {0, 0, -0.1}, Eigen::Vector3d::Zero())}, 0.1, 3);
+  const scm::PrescribedResult r =
+      scm::runPrescribed(m, w, {scm::Trajectory::constant(p, {0, 0, -0.1}, Eigen::Vector3d::Zero())}, 0.1, 3);
   const double tol = double(r.series[0].back().nodes) + 1;
   std::int64_t rim = 0;
-  w.soil.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
+  w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) {
     if (u <= 0) return;
     rim += u;
     const std::int64_t a = i - 30, b = j - 30;
-    EXPECT_NEAR(u, w.soil.offset(30 - a, j), tol) << a << "," << b;
-    EXPECT_NEAR(u, w.soil.offset(i, 30 - b), tol) << a << "," << b;
-    EXPECT_NEAR(u, w.soil.offset(30 + b, 30 + a), tol) << a << "," << b;
+    EXPECT_NEAR(u, w.terrain.offset(30 - a, j), tol) << a << "," << b;
+    EXPECT_NEAR(u, w.terrain.offset(i, 30 - b), tol) << a << "," << b;
+    EXPECT_NEAR(u, w.terrain.offset(30 + b, 30 + a), tol) << a << "," << b;
   });
   EXPECT_GT(rim, 0);
-  EXPECT_EQ(w.soil.sumUnits(), 0);
+  EXPECT_EQ(w.terrain.sumUnits(), 0);
 }

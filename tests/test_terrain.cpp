@@ -1,4 +1,4 @@
-// The sparse soil grid (spec §1): fixed-point offsets in OpenVDB, memory that follows the
+// The sparse soil grid (docs/equations.md §1): fixed-point offsets in OpenVDB, memory that follows the
 // touched area, and a 10 km x 10 km terrain at 1 cm that costs what one probe touches.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -77,10 +77,10 @@ TEST(Terrain, TenKilometresAtOneCentimetreCostsWhatTheProbeTouches) {
   model.grid.nx = model.grid.ny = 1000001;  // 10 km x 10 km: 1e12 nodes, 4 TB as a dense float grid
   model.grid.x0 = model.grid.y0 = -5000.0;
   // Displacement only, so the touched nodes are exactly the probe's footprint.
-  model.options.soil.deposition = false;
-  model.options.soil.erosion = false;
+  model.options.deformation.deposition = false;
+  model.options.deformation.erosion = false;
   scm::World world;
-  world.addBody(scm::Body("probe", scm::makeProbe(0.15, 0.05, 256, 0.005), 0.46, 0.005));
+  scm::addBody(model, world, scm::BodyModel("probe", scm::makeProbe(0.15, 0.05, 256, 0.005), 0.46, 0.005));
   scm::Pose pose;
   pose.position = {4321.0013, -3210.0007, 0.0};  // far from the origin: precision must hold
   const std::size_t rssBefore = residentBytes();
@@ -92,16 +92,16 @@ TEST(Terrain, TenKilometresAtOneCentimetreCostsWhatTheProbeTouches) {
   const std::size_t rssAfter = residentBytes();
   const double r = 0.075, d = model.grid.spacing;
   const double expectedNodes = std::numbers::pi * r * r / (d * d);
-  const std::uint64_t touched = world.soil.touchedNodes();
-  const double perNode = double(world.soil.memoryBytes()) / double(touched);
+  const std::uint64_t touched = world.terrain.touchedNodes();
+  const double perNode = double(world.terrain.memoryBytes()) / double(touched);
   std::printf("10 km terrain: %llu touched nodes (disc %.0f), tree %llu bytes = %.0f bytes per touched node "
               "(leaf edges and internal-node tables dominate at this size), RSS growth %.2f MiB\n",
-              (unsigned long long)touched, expectedNodes, (unsigned long long)world.soil.memoryBytes(), perNode,
+              (unsigned long long)touched, expectedNodes, (unsigned long long)world.terrain.memoryBytes(), perNode,
               double(rssAfter - std::min(rssAfter, rssBefore)) / (1 << 20));
   RecordProperty("touched_nodes", std::to_string(touched));
   RecordProperty("bytes_per_touched_node", std::to_string(perNode));
   EXPECT_NEAR(double(touched), expectedNodes, 0.1 * expectedNodes);
-  EXPECT_LT(world.soil.memoryBytes(), 4u << 20);  // a few MiB at most, not terabytes
+  EXPECT_LT(world.terrain.memoryBytes(), 4u << 20);  // a few MiB at most, not terabytes
   EXPECT_LT(rssAfter, rssBefore + (64u << 20));
   // The force is as accurate out here as at the origin.
   const double ideal = std::numbers::pi * r * r * (model.soil.kc / r + model.soil.kphi) * std::pow(0.02, model.soil.n);
@@ -255,9 +255,10 @@ TEST(NodeGrid, CostsNothingUntilWrittenAndHoldsWideValues) {
 // algorithm of RutLedger::added/lowered, kept here in std::map form) for a random mix of
 // deposits, erosion and three bodies lowering overlapping nodes.
 TEST(RutLedger, SparseLedgerMatchesTheMapLedgerItReplaced) {
+  scm::Model m;
   scm::World w;
   for (int b = 0; b < 3; ++b)
-    w.addBody(scm::Body("wheel", scm::makeProbe(0.05, 0.02, 16, 0.01), 1.0, 0.01));
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeProbe(0.05, 0.02, 16, 0.01), 1.0, 0.01));
   std::map<std::pair<std::int64_t, std::int64_t>, std::uint32_t> owner;
   std::map<std::pair<std::int64_t, std::int64_t>, std::int64_t> pending;
   std::vector<std::int64_t> refillOnto(3, 0), removed(3, 0);
@@ -300,13 +301,13 @@ TEST(RutLedger, OffCostsNothing) {
   model.grid.nx = model.grid.ny = 201;
   model.grid.x0 = model.grid.y0 = -1.0;
   scm::World world;
-  world.addBody(scm::Body("probe", scm::makeProbe(0.15, 0.05, 64, 0.01), 0.46, 0.005));
+  scm::addBody(model, world, scm::BodyModel("probe", scm::makeProbe(0.15, 0.05, 64, 0.01), 0.46, 0.005));
   scm::Pose pose;
   for (int k = 1; k <= 5; ++k) {
     pose.position.z() = -0.002 * k;
     world.bodies[0].setPose(pose);
     scm::step(model, world, 0.01);
   }
-  EXPECT_GT(world.soil.touchedNodes(), 0u);
+  EXPECT_GT(world.terrain.touchedNodes(), 0u);
   EXPECT_EQ(world.ruts.memoryBytes(), 0u);
 }

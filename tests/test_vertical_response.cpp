@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/rig.hpp"
+#include "scenarios/rig.hpp"
 #include "engine/step.hpp"
 #include "test_models.hpp"
 
@@ -21,9 +21,9 @@ struct Case {
 // footprint and forces there, and returns the largest gap between the predicted and the
 // found vertical force [N] over dz.
 double worstGap(const Case& c, double seconds, const std::vector<double>& moves, double* stiffness) {
-  const scm::Model m = scm::testing::bekkerWheelTerrain(c.d);
+  scm::Model m = scm::testing::bekkerWheelTerrain(c.d);
   scm::World w;
-  w.addBody(scm::Body("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
+  scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), std::tan(m.soil.phi), 0.005));
   scm::RigSpec rig;
   rig.mass = 100.0 / 9.81;
   rig.speed = 0.05;

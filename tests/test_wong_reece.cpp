@@ -1,4 +1,4 @@
-// The Wong-Reece rigid-wheel model (spec §8; reference in the test, not the engine) beside
+// The Wong-Reece rigid-wheel model (docs/equations.md §8; reference in the test, not the engine) beside
 // scm's single-wheel rig with Janosi-Hanamoto shear, on dry sand: both must agree on sign,
 // a monotonic rise of drawbar pull and torque with slip, and the levelling off.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "engine/mesh_generators.hpp"
-#include "engine/slip_sweep.hpp"
+#include "scenarios/slip_sweep.hpp"
 #include "test_models.hpp"
 
 namespace {
@@ -87,8 +87,8 @@ TEST(WongReece, ShareSignRiseAndLevellingWithScm) {
   // Attribution: W-R with the stress peak at the bottom, then also with ground-fixed j; and
   // scm without deposition (no bulldozed soil ahead of the wheel, in which j would grow early).
   scm::Model bare = m;
-  bare.options.soil.deposition = false;
-  bare.options.soil.erosion = false;
+  bare.options.deformation.deposition = false;
+  bare.options.deformation.erosion = false;
   const auto noDeposit = scm::runSlipSweep(bare, wheel, rig, slips, 0.01, 600, 4.0);
   bare.options.contact.bulldozing = false;  // W-R has no bulldozing term (6)
   const auto noBulldozing = scm::runSlipSweep(bare, wheel, rig, slips, 0.01, 600, 4.0);
@@ -145,9 +145,9 @@ TEST(WongReece, ScmShearDisplacementFollowsAGroundFixedElement) {
   for (bool deposition : {false, true}) {
     scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.3, -0.2);
     m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
-    m.options.soil.deposition = m.options.soil.erosion = deposition;
+    m.options.deformation.deposition = m.options.deformation.erosion = deposition;
     scm::World w;
-    w.addBody(scm::Body("wheel", scm::makeWheel(r, 0.1, 720, 20), std::tan(sand.phi), 0.005));
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(r, 0.1, 720, 20), std::tan(sand.phi), 0.005));
     scm::RigSpec rig;
     rig.mass = 100 / 9.81;
     rig.speed = 0.1;

@@ -77,7 +77,7 @@ class Simulation {
  private:
   std::unique_ptr<Model> model_;
   std::unique_ptr<World> world_;
-  const class Body& checked(int body) const;
+  const class BodyState& checked(int body) const;
 };
 
 }  // namespace scm

@@ -106,7 +106,7 @@ rig_scene "$work/rig_wheels.json" '"wheels": [[0.1, 0.0], [0.2]]'
 expect rig_bad_wheel_offset "$work/rig_wheels.json" "'rig.wheels[1]" 
 
 # A doubtful but valid setting warns (file, field, value) and still runs: grousers thinner than
-# two grid spacings alias between the vertical rays (spec §3).
+# two grid spacings alias between the vertical rays (docs/equations.md §3).
 cat >"$work/thin_grousers.json" <<JSON
 {"scenario": "wheel_rig", "soil": $soil, "terrain": {"spacing": 0.01, "size": [1, 0.4], "origin": [-0.3, -0.2]},
  "dt": 0.01, "duration": 0.05, "rig": {"mass": 10, "radius": 0.15, "width": 0.1, "speed": 0.1},

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/bevameter.hpp"
+#include "scenarios/bevameter.hpp"
 
 int main() {
   scm::Soil soil;
@@ -14,7 +14,7 @@ int main() {
   soil.c = 880;
   soil.phi = 24.8 * 3.141592653589793 / 180;
   soil.repose = soil.phi;
-  scm::validateSoil(soil, "consumer");
+  scm::validateSoil(soil);
   scm::BevameterSpec spec;
   spec.maxSinkage = 0.02;
   spec.sinkageStep = 0.01;

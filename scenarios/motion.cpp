@@ -1,4 +1,4 @@
-#include "engine/motion.hpp"
+#include "scenarios/motion.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "engine/press.hpp"
+#include "scenarios/prescribed.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -7,17 +7,17 @@
 
 namespace scm {
 
-PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
+PrescribedResult runPrescribed(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
                      const std::function<void(std::size_t, double)>& onStep,
-                     const std::function<void(const std::vector<PressSample>&, int)>& onSamples, bool keepSeries) {
-  if (paths.size() != w.bodies.size()) throw std::invalid_argument("runPress: one trajectory per body");
-  PressResult r;
+                     const std::function<void(const std::vector<PrescribedSample>&, int)>& onSamples, bool keepSeries) {
+  if (paths.size() != w.bodies.size()) throw std::invalid_argument("runPrescribed: one trajectory per body");
+  PrescribedResult r;
   if (keepSeries) {
     r.series.resize(w.bodies.size());
     for (auto& s : r.series) s.reserve(std::size_t(steps));
     r.erosionPasses.reserve(std::size_t(steps));
   }
-  std::vector<PressSample> samples(w.bodies.size());
+  std::vector<PrescribedSample> samples(w.bodies.size());
   for (int k = 0; k < steps; ++k) {
     const double t = w.time + dt;
     {
@@ -30,7 +30,7 @@ PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& pa
     step(m, w, dt);
     for (std::size_t b = 0; b < w.bodies.size(); ++b) {
       const BodyContact& c = w.contacts[b];
-      PressSample s;
+      PrescribedSample s;
       s.time = w.time;
       s.position = w.bodies[b].pose().position;
       s.wrench = c.contact.total;

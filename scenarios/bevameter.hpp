@@ -1,12 +1,12 @@
 #pragma once
-// The paper's verification (spec §8): flat cylindrical probes pressed quasi-statically into
+// The paper's verification (docs/equations.md §8): flat cylindrical probes pressed quasi-statically into
 // soil, force against sinkage beside the ideal Bekker curve, and the Bekker parameters
 // identified back from the curves (the paper's Fig. 9 and Tab. 2).
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "engine/identification.hpp"
+#include "scenarios/identification.hpp"
 #include "engine/model.hpp"
 #include "engine/timing.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Bekker parameter identification from plate tests (spec §8, the paper's Tab. 2): with the
+// Bekker parameter identification from plate tests (docs/equations.md §8, the paper's Tab. 2): with the
 // plates' nominal geometry p = F/(pi r^2) and b = r, fit ln p = ln K_b + n ln z jointly
 // over all plates (one ln K per plate, one n), then K_b = kc/b + kphi.
 #include <vector>

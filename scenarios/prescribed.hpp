@@ -6,12 +6,12 @@
 #include <vector>
 
 #include "engine/model.hpp"
-#include "engine/motion.hpp"
+#include "scenarios/motion.hpp"
 #include "engine/world.hpp"
 
 namespace scm {
 
-struct PressSample {
+struct PrescribedSample {
   double time = 0.0;  // [s]
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // body reference point [m]
   kernels::Wrench wrench;
@@ -26,8 +26,8 @@ struct PressSample {
   std::size_t nodes = 0, patches = 0, clamped = 0, nonFinite = 0;
 };
 
-struct PressResult {
-  std::vector<std::vector<PressSample>> series;  // per body, per step (keepSeries only)
+struct PrescribedResult {
+  std::vector<std::vector<PrescribedSample>> series;  // per body, per step (keepSeries only)
   std::vector<int> erosionPasses;                // per step (keepSeries only)
   int erosionUnconvergedSteps = 0;
   int maxErosionPasses = 0;
@@ -37,9 +37,9 @@ struct PressResult {
 // erosion passes) gets each step's samples, one per body in body order, as they are made;
 // with keepSeries false nothing is kept per step (memory flat over any run length: the
 // caller streams what it needs).
-PressResult runPress(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
+PrescribedResult runPrescribed(const Model& m, World& w, const std::vector<Trajectory>& paths, double dt, int steps,
                      const std::function<void(std::size_t, double)>& onStep = {},
-                     const std::function<void(const std::vector<PressSample>&, int)>& onSamples = {},
+                     const std::function<void(const std::vector<PrescribedSample>&, int)>& onSamples = {},
                      bool keepSeries = true);
 
 }  // namespace scm

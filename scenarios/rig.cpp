@@ -1,4 +1,4 @@
-#include "engine/rig.hpp"
+#include "scenarios/rig.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -8,8 +8,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/motion.hpp"
+#include "scenarios/motion.hpp"
 #include "engine/step.hpp"
+#include "kernels/bekker.hpp"
 
 namespace scm {
 namespace {
@@ -24,7 +25,7 @@ double laneHeight(const Model& m, const World& w, double x, double yc, double ha
   if (i < 0 || i >= g.nx || j1 < j0) return m.base.height(x, yc);
   double sum = 0.0;
   for (std::int64_t j = j0; j <= j1; ++j)
-    sum += m.base.height(g.x(i), g.y(j)) + HeightField::toMetres(w.soil.offset(i, j));
+    sum += m.base.height(g.x(i), g.y(j)) + HeightField::toMetres(w.terrain.offset(i, j));
   return sum / double(j1 - j0 + 1);
 }
 
@@ -66,7 +67,7 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
 // where the next step's footprint sees the soil and the predicted force takes over.
 void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, double mass) {
   const double dt = dt_;
-  const Body& body = w_.bodies[k];
+  const BodyState& body = w_.bodies[k];
   const BodyScratch& sc = w_.scratch[k];
   kernels::VerticalResponse& resp = response_[k];
   const double v = vz_[k];
@@ -79,7 +80,7 @@ void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, dou
   in.reference = body.pose().position;
   in.exponent = m_.soil.n;
   const double b = std::max(c.bstar > 0.0 ? c.bstar : 0.5 * rig_.width, m_.soil.bMin);
-  in.modulus = std::max(0.0, m_.soil.kc / b + m_.soil.kphi);  // eq (4), gamma 1
+  in.modulus = std::max(0.0, kernels::bekkerModulus(m_.soil.kc, m_.soil.kphi, b));  // eq (4), gamma 1
   resp.build(sc.field, sc.pressure, in, reach);
   const double damping = 2.0 * rig_.zeta * std::sqrt(resp.pressureStiffness() * mass);
   const double a = mass / (dt * dt) + damping / dt;  // R = a dz - m v / dt + W - F(dz)
@@ -114,7 +115,7 @@ void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, dou
     const Eigen::Vector3d& p = body.pose().position;
     const double floor = m_.base.maxOver(p.x() - rig_.radius, p.y() - 0.5 * rig_.width, p.x() + rig_.radius,
                                          p.y() + 0.5 * rig_.width) +
-                         HeightField::toMetres(w_.soil.maxOffsetBound());
+                         HeightField::toMetres(w_.terrain.maxOffsetBound());
     const double stop = floor - 0.25 * m_.grid.spacing + rig_.radius;  // axle height there
     if (z_[k] > stop) dz = std::max(dz, stop - z_[k]);
   }
@@ -178,7 +179,7 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
     // The drive torque is ramped in with the load: applied at once to a wheel that does not yet
     // carry its load, it would spin the wheel up to a large slip first.
     const double drive = rig_.spin == RigSpin::Torque ? rig_.driveTorque * W / share : 0.0;
-    const double D = double(nw) * rig_.radius * rig_.radius * w_.bodies[0].mu() * std::max(W, 1e-9) / w_.bodies[0].vEps();
+    const double D = double(nw) * rig_.radius * rig_.radius * m_.bodies[0].mu() * std::max(W, 1e-9) / m_.bodies[0].vEps();
     omega_ += (drive + soilTorque) / (double(nw) * rig_.inertia / dt + D);
   }
   s.slip = omega_ > 0 ? 1.0 - rig_.speed / (omega_ * rig_.radius) : -1.0;

@@ -1,4 +1,4 @@
-#include "engine/bevameter.hpp"
+#include "scenarios/bevameter.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -9,6 +9,7 @@
 
 #include "engine/mesh_generators.hpp"
 #include "engine/step.hpp"
+#include "kernels/bekker.hpp"
 
 namespace scm {
 
@@ -25,7 +26,7 @@ const char* probeName(ProbeMesh p) { return p == ProbeMesh::Fine ? "fine" : "pap
 
 double idealProbeForce(const Soil& soil, double diameter, double z) {
   const double r = 0.5 * diameter;
-  return std::numbers::pi * r * r * (soil.kc / r + soil.kphi) * std::pow(z, soil.n);  // eq (1) on the plate
+  return kernels::bekkerPressure(std::numbers::pi * r * r * kernels::bekkerModulus(soil.kc, soil.kphi, r), z, soil.n);  // eq (1) on the plate
 }
 
 BevameterCase runProbeCase(const Soil& soil, const ModelOptions& opt, const BevameterSpec& spec, double diameter,
@@ -52,7 +53,7 @@ BevameterCase runProbeCase(const Soil& soil, const ModelOptions& opt, const Beva
   World world;
   // Bottom-face vertices every d/2, so that the columns method finds a vertex in every
   // grid column under the probe (its mesh must be at least as fine as the grid, §8).
-  world.addBody(Body("probe", makeProbe(diameter, spec.probeHeight, c.rimSegments, 0.5 * resolution),
+  addBody(model, world, BodyModel("probe", makeProbe(diameter, spec.probeHeight, c.rimSegments, 0.5 * resolution),
                      std::tan(soil.phi), 0.005));
   const int steps = int(std::lround(spec.maxSinkage / spec.sinkageStep));
   for (int k = 1; k <= steps; ++k) {

@@ -77,7 +77,7 @@ struct RigWheelSample {
 // The rig's own state between steps: each slide's height, speed and stiffness sinkage, each
 // wheel's orientation and the common spin. The world (terrain, bodies) is stepped through it.
 //
-// A free or torque-driven wheel's spin is stiff under regularised friction (spec §5:
+// A free or torque-driven wheel's spin is stiff under regularised friction (docs/equations.md §5:
 // damping ~ r^2 mu W / v_eps against an inertia of ~0.02 kg m^2), so it is updated
 // implicitly: omega += (T_drive + M_soil) / (I/dt + D) with D = r^2 mu W / v_eps, an
 // upper bound of the soil's torque slope, which makes the update stable at any dt.

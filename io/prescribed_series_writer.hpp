@@ -9,15 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "engine/press.hpp"
+#include "scenarios/prescribed.hpp"
 #include "io/scene.hpp"
 
 namespace scm::io {
 
-class PressSeriesWriter {
+class PrescribedSeriesWriter {
  public:
   struct BodyStats {
-    PressSample last;
+    PrescribedSample last;
     double maxSinkage = 0.0, displaced = 0.0;  // [m], [m^3]
     std::size_t nonFinite = 0;
     // Sums over the steady window: displaced, refill ahead (added onto the rut of the body
@@ -26,13 +26,13 @@ class PressSeriesWriter {
     std::size_t steadySteps = 0;
   };
 
-  PressSeriesWriter(const std::string& dir, const SceneSpec& scene, std::vector<std::string> bodyNames);
-  ~PressSeriesWriter();
-  PressSeriesWriter(const PressSeriesWriter&) = delete;
-  PressSeriesWriter& operator=(const PressSeriesWriter&) = delete;
+  PrescribedSeriesWriter(const std::string& dir, const SceneSpec& scene, std::vector<std::string> bodyNames);
+  ~PrescribedSeriesWriter();
+  PrescribedSeriesWriter(const PrescribedSeriesWriter&) = delete;
+  PrescribedSeriesWriter& operator=(const PrescribedSeriesWriter&) = delete;
 
   // One step: a sample per body, in body order, and the step's erosion passes.
-  void add(const std::vector<PressSample>& samples, int erosionPasses);
+  void add(const std::vector<PrescribedSample>& samples, int erosionPasses);
   std::string finish();  // returns the path of series.csv
 
   const std::vector<BodyStats>& stats() const { return stats_; }

@@ -1,4 +1,4 @@
-#include "engine/slip_sweep.hpp"
+#include "scenarios/slip_sweep.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -25,15 +25,18 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
   const std::size_t totalSteps = sorted.size() * std::size_t(std::max(steps, 0));
   std::atomic<std::size_t> done{0};
   std::mutex report;
+  // One model with the rig's wheels for all cases; each case its own World.
+  Model mw = m;
+  mw.bodies.clear();
+  for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) mw.bodies.emplace_back("wheel", wheel.mesh, wheel.mu, wheel.vEps);
   tbb::parallel_for(std::size_t(0), sorted.size(), [&](std::size_t c) {
-    World w;
-    for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) w.addBody(Body("wheel", wheel.mesh, wheel.mu, wheel.vEps));
+    World w = makeWorld(mw);
     RigSpec r = rig;
     r.slip = sorted[c];
     SweepPoint& p = out[c];
     p.slip = r.slip;
     p.wheels.assign(rig.wheelOffsets.size(), {});
-    RigRun run(m, w, r, dt);
+    RigRun run(mw, w, r, dt);
     std::vector<RigWheelSample> wheels;
     double n = 0, measuredSlip = 0;
     double half[2] = {0, 0}, halfCount[2] = {0, 0};

@@ -1,4 +1,4 @@
-#include "io/press_series_writer.hpp"
+#include "io/prescribed_series_writer.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -15,7 +15,7 @@ constexpr const char* kName = "series.csv";
 
 }  // namespace
 
-PressSeriesWriter::PressSeriesWriter(const std::string& dir, const SceneSpec& scene, std::vector<std::string> bodyNames)
+PrescribedSeriesWriter::PrescribedSeriesWriter(const std::string& dir, const SceneSpec& scene, std::vector<std::string> bodyNames)
     : dir_(dir), names_(std::move(bodyNames)), stats_(names_.size()), steadyX_(scene.steadyX) {
   t0_ = scene.steadyFrom >= 0 ? scene.steadyFrom : 0.5 * scene.dt * scene.steps;
   part_ = temporarySibling(fs::path(dir) / (std::string(kName) + ".part")).string();
@@ -26,16 +26,16 @@ PressSeriesWriter::PressSeriesWriter(const std::string& dir, const SceneSpec& sc
              file_);
 }
 
-PressSeriesWriter::~PressSeriesWriter() {
+PrescribedSeriesWriter::~PrescribedSeriesWriter() {
   if (file_) std::fclose(file_);
   std::error_code ec;
   fs::remove(part_, ec);
 }
 
-void PressSeriesWriter::add(const std::vector<PressSample>& samples, int erosionPasses) {
+void PrescribedSeriesWriter::add(const std::vector<PrescribedSample>& samples, int erosionPasses) {
   maxPasses_ = std::max(maxPasses_, erosionPasses);
   for (std::size_t b = 0; b < samples.size() && b < stats_.size(); ++b) {
-    const PressSample& s = samples[b];
+    const PrescribedSample& s = samples[b];
     const auto& F = s.wrench.force;
     const auto& M = s.wrench.moment;
     // 10 significant digits, what the other CSV writers' setprecision(10) gives.
@@ -60,7 +60,7 @@ void PressSeriesWriter::add(const std::vector<PressSample>& samples, int erosion
   }
 }
 
-std::string PressSeriesWriter::finish() {
+std::string PrescribedSeriesWriter::finish() {
   const fs::path final = fs::path(dir_) / kName;
   const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;

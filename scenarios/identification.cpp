@@ -1,4 +1,4 @@
-#include "engine/identification.hpp"
+#include "scenarios/identification.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

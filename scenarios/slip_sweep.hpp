@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "engine/mesh.hpp"
-#include "engine/rig.hpp"
+#include "scenarios/rig.hpp"
 
 namespace scm {
 

@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "engine/body.hpp"
+#include "engine/body_state.hpp"
 
 namespace scm {
 

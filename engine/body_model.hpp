@@ -1,0 +1,47 @@
+#pragma once
+// The immutable half of a rigid contact body (docs/equations.md §2), kept in the Model: its mesh in
+// its own frame, the Embree BVH built once for it, the clusters' boxes, and the body-soil
+// friction. Where the body is and how it moves is its BodyState in the World.
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/mesh.hpp"
+#include "kernels/ray_caster.hpp"
+#include "kernels/surface_mesh.hpp"
+
+namespace scm {
+
+class BodyModel {
+ public:
+  // mu: body-soil friction coefficient [-]; vEps: friction regularisation speed [m/s].
+  BodyModel(std::string name, TriangleMesh mesh, double mu, double vEps);
+
+  // An axis-aligned box in the body frame [m].
+  struct Box {
+    Eigen::Vector3d lo, hi;
+  };
+
+  const std::string& name() const { return name_; }
+  const TriangleMesh& mesh() const { return mesh_; }
+  const kernels::RayCaster& caster() const { return *caster_; }
+  const kernels::SurfaceMesh& surface() const { return surface_; }
+  double mu() const { return mu_; }      // [-]
+  double vEps() const { return vEps_; }  // [m/s]
+  // A box per spatially compact cluster of triangles (Morton order of their centroids): cheap
+  // bounds that stay tight as the body turns (the kinematics stage turns them).
+  const std::vector<Box>& clusterBoxes() const { return clusterBoxes_; }
+  const std::vector<Eigen::Vector3d>& vertexNormals() const { return vertexNormals_; }  // body frame
+
+ private:
+  std::string name_;
+  TriangleMesh mesh_;
+  kernels::SurfaceMesh surface_;
+  std::vector<Box> clusterBoxes_;
+  std::vector<Eigen::Vector3d> vertexNormals_;
+  std::shared_ptr<const kernels::RayCaster> caster_;  // never changed after the build: copies share it
+  double mu_, vEps_;
+};
+
+}  // namespace scm
