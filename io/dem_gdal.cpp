@@ -59,6 +59,11 @@ scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& op
   if (!ds)
     throwInput(path, "file", path,
                "GDAL cannot open it as a raster of the formats scm reads (" + driverList() + ")" + QuietGdal::last());
+  // GDAL's ESRI ASCII driver (GDAL 3.6) is lenient where scm is not: it reads a garbled value
+  // ("abc") as 0, lets a short row shift every value after it and pads the end with 0, and
+  // ignores values beyond ncols x nrows. scm's own reader refuses each of these, naming the
+  // row and column, so an ASCII grid passes it before GDAL reads it (small files: twice is cheap).
+  if (ds->GetDriver() && std::string(ds->GetDriver()->GetDescription()) == "AAIGrid") (void)readEsriAscii(path);
   if (opt.band < 1 || opt.band > ds->GetRasterCount())
     throwInput(path, "band", std::to_string(opt.band),
                "the raster has " + std::to_string(ds->GetRasterCount()) + " band(s)");

@@ -27,7 +27,8 @@ struct GdalDemOptions {
 // not square (to 1e-6), a geographic CRS (degrees: reproject to metres, e.g. gdalwarp -t_srs),
 // a window with no pixel centre inside, a NODATA or non-finite sample in what is read (a hole
 // in the base surface is an input error, not a guess), heights beyond +-1e5 m, fewer than
-// 2 x 2 samples. A raster without a CRS is taken to be in metres.
+// 2 x 2 samples. A raster without a CRS is taken to be in metres. An ESRI ASCII grid is also
+// checked value by value as readEsriAscii does (GDAL's driver reads a garbled value as 0).
 scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& opt);
 
 }  // namespace scm::io

@@ -149,3 +149,23 @@ TEST(DemGdal, RefusesHolesDegreesBadWindowsAndNonRasters) {
 }
 
 }  // namespace
+
+// GDAL's ESRI ASCII driver reads "abc" as 0, shifts the values after a short row and ignores
+// extra ones; through scm each of these is an error naming the file, the row and the column.
+TEST(DemGdal, AGarbledAsciiGridIsRefusedNotReadAsZeros) {
+  const TempDir dir;
+  const std::string head = "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n";
+  const struct {
+    const char* name;
+    std::string body, expect;
+  } cases[] = {{"garbled.asc", "1 2 abc\n4 5 6\n", "row 1 col 3"},
+               {"short.asc", "1 2\n4 5 6\n", "row 2 col 3"},
+               {"long.asc", "1 2 3\n4 5 6 7\n", "7"}};
+  for (const auto& c : cases) {
+    const std::string path = dir.file(c.name);
+    writeFile(path, head + c.body);
+    const std::string msg = inputErrorOf([&] { scm::io::readGdalDem(path, {}); });
+    EXPECT_TRUE(contains(msg, path)) << msg;
+    EXPECT_TRUE(contains(msg, c.expect)) << c.name << ": " << msg;
+  }
+}
