@@ -80,11 +80,265 @@ void printTiming(std::FILE* report, const scm::RunTiming& t) {
       100 * s.deposition / total, 100 * s.erosion / total, 100 * s.output / total, s.total());
 }
 
+// What every scenario's runner reads and fills: the scene, the output folder, the options,
+// and the run's timing, summary and peak memory.
+struct SceneRun {
+  const std::string& scenePath;
+  const std::string& out;
+  scm::io::SceneSpec& scene;
+  const RunOptions& opt;
+  scm::RunTiming& timing;
+  nlohmann::json& summary;
+  std::uint64_t& runPeak;  // peak RSS before the final terrain export [bytes]
+};
+
+// bevameter: the probes' force curves and the identified soil parameters.
+void runBevameterScene(SceneRun& run) {
+  scm::io::SceneSpec& scene = run.scene;
+  const std::string& out = run.out;
+  const std::string& scenePath = run.scenePath;
+  std::FILE* const report = run.opt.report;
+  const RunOptions& opt = run.opt;
+  const bool plot = opt.plot;
+  scm::RunTiming& timing = run.timing;
+  nlohmann::json& summary = run.summary;
+  std::uint64_t& runPeak = run.runPeak;
+  (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  Progress bar("bevameter", opt.progress);
+  const scm::BevameterResult r =
+      scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter, std::ref(bar));
+  bar.finish();
+  for (const auto& c : r.cases) {
+    timing.steps += c.steps;
+    timing.simulatedSeconds += double(c.steps);  // quasi-static: dt = 1 s per sinkage step
+    timing.stages += c.timing;
+  }
+  {
+    const scm::StageClock clock(timing.stages.output);
+    summary = scm::io::writeBevameterOutputs(out, scene, r);
+  }
+  if (plot) {
+    summary["files"]["plot"] = "bevameter.png";
+    summary["plot"] = drawPlot("plot_bevameter.py", out);
+  }
+  say(report, "%-8s %-6s %-7s %9s %9s %9s   (identified vs applied n %.3g kc %.6g kphi %.6g)\n", "method", "probe",
+      "d [m]", "n err", "kc err", "kphi err", scene.model.soil.n, scene.model.soil.kc, scene.model.soil.kphi);
+  for (const auto& id : r.identification)
+    say(report, "%-8s %-6s %-7.4g %+8.3f%% %+8.3f%% %+8.3f%%\n", scm::methodName(id.method), scm::probeName(id.probe),
+        id.resolution, 100 * (id.identified.n / scene.model.soil.n - 1),
+        100 * (id.identified.kc / scene.model.soil.kc - 1), 100 * (id.identified.kphi / scene.model.soil.kphi - 1));
+  for (auto& [m, e] : summary["max_force_error"].items())
+    say(report, "max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter.fitMinSinkage, m.c_str(),
+        100 * e.get<double>());
+}
+
+// wheel_rig: one rig run per slip (in parallel), the sweep's table, series and terrains.
+void runRigScene(SceneRun& run) {
+  scm::io::SceneSpec& scene = run.scene;
+  const std::string& out = run.out;
+  const std::string& scenePath = run.scenePath;
+  std::FILE* const report = run.opt.report;
+  const RunOptions& opt = run.opt;
+  const bool plot = opt.plot;
+  scm::RunTiming& timing = run.timing;
+  nlohmann::json& summary = run.summary;
+  std::uint64_t& runPeak = run.runPeak;
+  (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  Progress bar("slip sweep", opt.progress);
+  scm::WheelSpec wheel{scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps};
+  // Each case's deformed terrain, written as its case ends (cases run in parallel).
+  std::mutex written;
+  std::vector<nlohmann::json> terrains(scene.slips.size());
+  std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
+  std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
+  scm::ErosionState::Totals erosion;  // over the cases
+  auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "slip%.3f", slip);
+    nlohmann::json t = {{"slip", slip}};
+    std::lock_guard<std::mutex> lock(written);
+    timing.steps += world.steps;
+    timing.simulatedSeconds += world.time;
+    timing.stages += world.timing;
+    for (const auto& b : world.scratch) {
+      subcellSteps += b.footprintSteps;
+      subcellFallbacks += b.footprintFallbacks;
+      raysWalked += b.nodeRaysWalked;
+      raysCast += b.nodeRaysCast;
+      raysOutside += b.nodeRaysOutside;
+    }
+    const scm::ErosionState::Totals& e = world.erosion.totals;
+    erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
+    erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
+    runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
+    t["touched_nodes"] = world.terrain.touchedNodes();
+    t["bytes"] = world.terrain.memoryBytes();
+    touchedNodes += world.terrain.touchedNodes();
+    terrainBytes += world.terrain.memoryBytes();
+    const scm::StageClock clock(timing.stages.output);
+    if (scene.vdb) {
+      scm::io::TerrainVdbOptions o;
+      o.levelSet = scene.levelSet;
+      scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
+                               world.terrain, o);
+      t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
+    }
+    if (scene.png) {
+      scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
+                               world.terrain);
+      t["png"] = "terrain_" + std::string(tag) + ".png";
+    }
+    terrains[c] = t;
+  };
+  std::vector<double> caseSlips = scene.slips;  // the sweep's case order
+  std::sort(caseSlips.begin(), caseSlips.end());
+  scm::io::RigSeriesWriter series(out, caseSlips, scene.seriesEvery);
+  std::vector<scm::StageTimes> seriesTime(caseSlips.size());  // per case: no shared sum across threads
+  auto sample = [&](std::size_t c, const scm::RigSample& s) {
+    const scm::StageClock clock(seriesTime[c].output);
+    series.add(c, s);
+  };
+  const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
+                                       scene.rigSteadyFrom, std::ref(bar), terrain, sample);
+  for (const auto& t : seriesTime) timing.stages += t;
+  bar.finish();
+  const double W = scene.rig.mass * scene.rig.gravity;  // [N]
+  const double perWheel = W / double(scene.rig.wheelOffsets.size());
+  {
+    const scm::StageClock clock(timing.stages.output);
+    std::vector<double> bekkerBstar;
+    for (const auto& p : sweep)
+      bekkerBstar.push_back(p.bstar() > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius,
+                                                                 scene.wheelWidth, p.bstar())
+                                            : 0.0);
+    summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerBstar);
+    series.finish();
+  }
+  summary["terrains"] = terrains;
+  summary["terrain"] = {
+      {"touched_nodes", touchedNodes},
+      {"bytes", terrainBytes},
+      {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
+      {"cases", scene.slips.size()}};
+  summary["footprint"] = {{"subcell_footprints", subcellSteps},
+                          {"sampled_fallbacks", subcellFallbacks},
+                          {"node_rays_walked", raysWalked},
+                          {"node_rays_cast", raysCast},
+                          {"node_rays_outside", raysOutside}};
+  summary["erosion"] = scm::io::erosionSummary(erosion);
+  summary["bekker_exact"] = bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
+  // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
+  double bstar = 0.0;
+  for (const auto& p : sweep) bstar += p.bstar() / double(sweep.size());
+  summary["bstar"] = bstar;
+  summary["bekker_exact_bstar"] =
+      bstar > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth, bstar) : 0.0;
+  say(report, "%-8s %12s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]", "drift [N]");
+  for (const auto& p : sweep)
+    say(report, "%-8.3f %12.3f %12.4f %12.3f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage,
+        p.drawbarPullDrift);
+  warnUntrustedCases(scenePath, scene, sweep, W);
+  say(report,
+      "Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm with b = the width %.3f m, %.3f mm "
+      "with the run's b* %.4f m\n",
+      perWheel, 1e3 * summary["bekker_exact"].get<double>(), scene.wheelWidth,
+      1e3 * summary["bekker_exact_bstar"].get<double>(), bstar);
+  if (plot && sweep.size() > 1) {
+    summary["files"]["plot"] = "sweep.png";
+    summary["plot"] = drawPlot("plot_slip_sweep.py", out);
+  }
+}
+
+// press: the bodies follow their prescribed motions; series streamed, terrain snapshots.
+void runPrescribedScene(SceneRun& run) {
+  scm::io::SceneSpec& scene = run.scene;
+  const std::string& out = run.out;
+  const std::string& scenePath = run.scenePath;
+  std::FILE* const report = run.opt.report;
+  const RunOptions& opt = run.opt;
+  const bool plot = opt.plot;
+  scm::RunTiming& timing = run.timing;
+  nlohmann::json& summary = run.summary;
+  std::uint64_t& runPeak = run.runPeak;
+  (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  scm::World world;
+  std::vector<scm::Trajectory> paths;
+  for (const auto& b : scene.bodies) {
+    scm::addBody(scene.model, world, scm::BodyModel(b.name, b.mesh, b.mu, b.vEps));
+    world.bodies.back().setPose(b.pose);
+    world.bodies.back().setTwist(b.twist);
+    paths.push_back(b.path);
+  }
+  Progress bar("press", opt.progress);
+  nlohmann::json snapshots = nlohmann::json::array();
+  auto snapshot = [&](const std::string& tag, double t) {
+    const scm::StageClock clock(world.timing.output);
+    nlohmann::json s = {{"time", t}};
+    if (scene.vdb) {
+      scm::io::TerrainVdbOptions o;
+      o.levelSet = scene.levelSet;
+      scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.terrain, o);
+      s["vdb"] = "terrain_" + tag + ".vdb";
+    }
+    if (scene.png) {
+      scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.terrain);
+      s["png"] = "terrain_" + tag + ".png";
+    }
+    snapshots.push_back(s);
+  };
+  std::size_t nextSnapshot = 0;
+  std::vector<std::string> names;
+  for (const auto& b : scene.model.bodies) names.push_back(b.name());
+  scm::io::PrescribedSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
+  const scm::PrescribedResult r = scm::runPrescribed(
+      scene.model, world, paths, scene.dt, scene.steps,
+      [&](std::size_t k, double t) {
+        bar(k + 1, std::size_t(scene.steps));
+        while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
+          char tag[32];
+          std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
+          snapshot(tag, t);
+        }
+      },
+      [&](const std::vector<scm::PrescribedSample>& samples, int passes) {
+        const scm::StageClock clock(world.timing.output);
+        series.add(samples, passes);
+      },
+      false);
+  bar.finish();
+  runPeak = peakRssBytes();
+  snapshot("final", world.time);
+  {
+    const scm::StageClock clock(world.timing.output);
+    summary = scm::io::writePrescribedOutputs(out, scene, r, series, world);
+  }
+  timing.steps = world.steps;
+  timing.simulatedSeconds = world.time;
+  timing.stages = world.timing;
+  summary["snapshots"] = snapshots;
+  summary["erosion"] = scm::io::erosionSummary(world.erosion.totals);
+  for (const auto& b : summary["bodies"])
+    say(report, "%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
+        b["name"].get<std::string>().c_str(), b["max_sinkage"].get<double>(), b["final_force"][0].get<double>(),
+        b["final_force"][1].get<double>(), b["final_force"][2].get<double>(), b["displaced_volume"].get<double>());
+  say(report, "volume: displaced %.6g m^3, deposited %.6g m^3, relative error %.3g\n",
+      summary["volume"]["displaced"].get<double>(), summary["volume"]["deposited"].get<double>(),
+      summary["volume"]["relative_error"].get<double>());
+  say(report, "terrain: %llu touched nodes, %.2f bytes per touched node\n",
+      (unsigned long long)summary["terrain"]["touched_nodes"].get<std::uint64_t>(),
+      summary["terrain"]["bytes_per_touched_node"].get<double>());
+}
+
+// One runner per scenario, indexed by scm::io::Scenario (Bevameter, Prescribed, WheelRig).
+static_assert(int(scm::io::Scenario::Bevameter) == 0 && int(scm::io::Scenario::Prescribed) == 1 &&
+              int(scm::io::Scenario::WheelRig) == 2);
+constexpr void (*kRunners[])(SceneRun&) = {runBevameterScene, runPrescribedScene, runRigScene};
+
 }  // namespace
 
 nlohmann::json runScene(const std::string& scenePath, const std::string& outArg, const RunOptions& opt) {
   const int threads = opt.threads;
-  const bool plot = opt.plot, force = opt.force;
+  const bool force = opt.force;
   std::FILE* const report = opt.report;
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
@@ -103,205 +357,8 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
   const auto tRun = std::chrono::steady_clock::now();
   nlohmann::json summary;
   std::uint64_t runPeak = 0;  // peak RSS before the final terrain export [bytes]
-  if (scene.scenario == scm::io::Scenario::Bevameter) {
-    Progress bar("bevameter", opt.progress);
-    const scm::BevameterResult r =
-        scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter, std::ref(bar));
-    bar.finish();
-    for (const auto& c : r.cases) {
-      timing.steps += c.steps;
-      timing.simulatedSeconds += double(c.steps);  // quasi-static: dt = 1 s per sinkage step
-      timing.stages += c.timing;
-    }
-    {
-      const scm::StageClock clock(timing.stages.output);
-      summary = scm::io::writeBevameterOutputs(out, scene, r);
-    }
-    if (plot) {
-      summary["files"]["plot"] = "bevameter.png";
-      summary["plot"] = drawPlot("plot_bevameter.py", out);
-    }
-    say(report, "%-8s %-6s %-7s %9s %9s %9s   (identified vs applied n %.3g kc %.6g kphi %.6g)\n", "method", "probe",
-        "d [m]", "n err", "kc err", "kphi err", scene.model.soil.n, scene.model.soil.kc, scene.model.soil.kphi);
-    for (const auto& id : r.identification)
-      say(report, "%-8s %-6s %-7.4g %+8.3f%% %+8.3f%% %+8.3f%%\n", scm::methodName(id.method), scm::probeName(id.probe),
-          id.resolution, 100 * (id.identified.n / scene.model.soil.n - 1),
-          100 * (id.identified.kc / scene.model.soil.kc - 1), 100 * (id.identified.kphi / scene.model.soil.kphi - 1));
-    for (auto& [m, e] : summary["max_force_error"].items())
-      say(report, "max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter.fitMinSinkage, m.c_str(),
-          100 * e.get<double>());
-  } else if (scene.scenario == scm::io::Scenario::WheelRig) {
-    Progress bar("slip sweep", opt.progress);
-    scm::WheelSpec wheel{scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps};
-    // Each case's deformed terrain, written as its case ends (cases run in parallel).
-    std::mutex written;
-    std::vector<nlohmann::json> terrains(scene.slips.size());
-    std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
-    std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
-    scm::ErosionState::Totals erosion;  // over the cases
-    auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
-      char tag[32];
-      std::snprintf(tag, sizeof tag, "slip%.3f", slip);
-      nlohmann::json t = {{"slip", slip}};
-      std::lock_guard<std::mutex> lock(written);
-      timing.steps += world.steps;
-      timing.simulatedSeconds += world.time;
-      timing.stages += world.timing;
-      for (const auto& b : world.scratch) {
-        subcellSteps += b.footprintSteps;
-        subcellFallbacks += b.footprintFallbacks;
-        raysWalked += b.nodeRaysWalked;
-        raysCast += b.nodeRaysCast;
-        raysOutside += b.nodeRaysOutside;
-      }
-      const scm::ErosionState::Totals& e = world.erosion.totals;
-      erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
-      erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
-      runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
-      t["touched_nodes"] = world.terrain.touchedNodes();
-      t["bytes"] = world.terrain.memoryBytes();
-      touchedNodes += world.terrain.touchedNodes();
-      terrainBytes += world.terrain.memoryBytes();
-      const scm::StageClock clock(timing.stages.output);
-      if (scene.vdb) {
-        scm::io::TerrainVdbOptions o;
-        o.levelSet = scene.levelSet;
-        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
-                                 world.terrain, o);
-        t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
-      }
-      if (scene.png) {
-        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
-                                 world.terrain);
-        t["png"] = "terrain_" + std::string(tag) + ".png";
-      }
-      terrains[c] = t;
-    };
-    std::vector<double> caseSlips = scene.slips;  // the sweep's case order
-    std::sort(caseSlips.begin(), caseSlips.end());
-    scm::io::RigSeriesWriter series(out, caseSlips, scene.seriesEvery);
-    std::vector<scm::StageTimes> seriesTime(caseSlips.size());  // per case: no shared sum across threads
-    auto sample = [&](std::size_t c, const scm::RigSample& s) {
-      const scm::StageClock clock(seriesTime[c].output);
-      series.add(c, s);
-    };
-    const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
-                                         scene.rigSteadyFrom, std::ref(bar), terrain, sample);
-    for (const auto& t : seriesTime) timing.stages += t;
-    bar.finish();
-    const double W = scene.rig.mass * scene.rig.gravity;  // [N]
-    const double perWheel = W / double(scene.rig.wheelOffsets.size());
-    {
-      const scm::StageClock clock(timing.stages.output);
-      std::vector<double> bekkerBstar;
-      for (const auto& p : sweep)
-        bekkerBstar.push_back(p.bstar() > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius,
-                                                                   scene.wheelWidth, p.bstar())
-                                              : 0.0);
-      summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerBstar);
-      series.finish();
-    }
-    summary["terrains"] = terrains;
-    summary["terrain"] = {
-        {"touched_nodes", touchedNodes},
-        {"bytes", terrainBytes},
-        {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
-        {"cases", scene.slips.size()}};
-    summary["footprint"] = {{"subcell_footprints", subcellSteps},
-                            {"sampled_fallbacks", subcellFallbacks},
-                            {"node_rays_walked", raysWalked},
-                            {"node_rays_cast", raysCast},
-                            {"node_rays_outside", raysOutside}};
-    summary["erosion"] = scm::io::erosionSummary(erosion);
-    summary["bekker_exact"] = bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
-    // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
-    double bstar = 0.0;
-    for (const auto& p : sweep) bstar += p.bstar() / double(sweep.size());
-    summary["bstar"] = bstar;
-    summary["bekker_exact_bstar"] =
-        bstar > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth, bstar) : 0.0;
-    say(report, "%-8s %12s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]", "drift [N]");
-    for (const auto& p : sweep)
-      say(report, "%-8.3f %12.3f %12.4f %12.3f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage,
-          p.drawbarPullDrift);
-    warnUntrustedCases(scenePath, scene, sweep, W);
-    say(report,
-        "Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm with b = the width %.3f m, %.3f mm "
-        "with the run's b* %.4f m\n",
-        perWheel, 1e3 * summary["bekker_exact"].get<double>(), scene.wheelWidth,
-        1e3 * summary["bekker_exact_bstar"].get<double>(), bstar);
-    if (plot && sweep.size() > 1) {
-      summary["files"]["plot"] = "sweep.png";
-      summary["plot"] = drawPlot("plot_slip_sweep.py", out);
-    }
-  } else {
-    scm::World world;
-    std::vector<scm::Trajectory> paths;
-    for (const auto& b : scene.bodies) {
-      scm::addBody(scene.model, world, scm::BodyModel(b.name, b.mesh, b.mu, b.vEps));
-      world.bodies.back().setPose(b.pose);
-      world.bodies.back().setTwist(b.twist);
-      paths.push_back(b.path);
-    }
-    Progress bar("press", opt.progress);
-    nlohmann::json snapshots = nlohmann::json::array();
-    auto snapshot = [&](const std::string& tag, double t) {
-      const scm::StageClock clock(world.timing.output);
-      nlohmann::json s = {{"time", t}};
-      if (scene.vdb) {
-        scm::io::TerrainVdbOptions o;
-        o.levelSet = scene.levelSet;
-        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.terrain, o);
-        s["vdb"] = "terrain_" + tag + ".vdb";
-      }
-      if (scene.png) {
-        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.terrain);
-        s["png"] = "terrain_" + tag + ".png";
-      }
-      snapshots.push_back(s);
-    };
-    std::size_t nextSnapshot = 0;
-    std::vector<std::string> names;
-    for (const auto& b : scene.model.bodies) names.push_back(b.name());
-    scm::io::PrescribedSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
-    const scm::PrescribedResult r = scm::runPrescribed(
-        scene.model, world, paths, scene.dt, scene.steps,
-        [&](std::size_t k, double t) {
-          bar(k + 1, std::size_t(scene.steps));
-          while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
-            char tag[32];
-            std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
-            snapshot(tag, t);
-          }
-        },
-        [&](const std::vector<scm::PrescribedSample>& samples, int passes) {
-          const scm::StageClock clock(world.timing.output);
-          series.add(samples, passes);
-        },
-        false);
-    bar.finish();
-    runPeak = peakRssBytes();
-    snapshot("final", world.time);
-    {
-      const scm::StageClock clock(world.timing.output);
-      summary = scm::io::writePrescribedOutputs(out, scene, r, series, world);
-    }
-    timing.steps = world.steps;
-    timing.simulatedSeconds = world.time;
-    timing.stages = world.timing;
-    summary["snapshots"] = snapshots;
-    summary["erosion"] = scm::io::erosionSummary(world.erosion.totals);
-    for (const auto& b : summary["bodies"])
-      say(report, "%s: max sinkage %.4g m, final force (%.4g, %.4g, %.4g) N, displaced %.4g m^3\n",
-          b["name"].get<std::string>().c_str(), b["max_sinkage"].get<double>(), b["final_force"][0].get<double>(),
-          b["final_force"][1].get<double>(), b["final_force"][2].get<double>(), b["displaced_volume"].get<double>());
-    say(report, "volume: displaced %.6g m^3, deposited %.6g m^3, relative error %.3g\n",
-        summary["volume"]["displaced"].get<double>(), summary["volume"]["deposited"].get<double>(),
-        summary["volume"]["relative_error"].get<double>());
-    say(report, "terrain: %llu touched nodes, %.2f bytes per touched node\n",
-        (unsigned long long)summary["terrain"]["touched_nodes"].get<std::uint64_t>(),
-        summary["terrain"]["bytes_per_touched_node"].get<double>());
-  }
+  SceneRun run{scenePath, out, scene, opt, timing, summary, runPeak};
+  kRunners[static_cast<int>(scene.scenario)](run);
   summary["scene"] = scenePath;
   summary["name"] = scene.name;
   summary["soil"] = {{"name", scene.model.soil.name}, {"file", scene.soilFile}};

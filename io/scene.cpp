@@ -273,6 +273,30 @@ Trajectory readMotion(const JsonNode& n, BodySpec& body) {
 }
 
 // "rig": the single-wheel test rig and its slips.
+// The rig drives its wheel (its speed, slip and load) and places it: a body pose or twist that
+// it would otherwise ignore is either used or refused. orientation_deg turns the mesh into the
+// rig's wheel frame (axle along y, x forward); position gives the default start_x and start_z;
+// the wheel's radius and width default to the generated wheel mesh's.
+void readRigWheel(const JsonNode& b, SceneSpec& s) {
+  for (const char* driven : {"velocity", "angular_velocity", "motion"})
+    if (b.has(driven))
+      throwInput(b.file, b.field(driven), "", "a wheel rig drives its wheel (rig.speed, rig.slip or rig.slips): remove it");
+  BodySpec& wheel = s.bodies[0];
+  s.rigPositionGiven = b.has("position");
+  if (wheel.pose.position.y() != 0.0)
+    throwInput(b.file, b.field("position") + "[1]", formatValue(wheel.pose.position.y()),
+               "the rig's axle is at y = 0 (a carriage's wheels are placed with rig.wheels)");
+  const Eigen::Matrix3d R = wheel.pose.orientation.toRotationMatrix();
+  if (!R.isIdentity(0.0))
+    for (auto& v : wheel.mesh.vertices) v = R * v;
+  wheel.pose.orientation = Eigen::Quaterniond::Identity();
+  wheel.path = Trajectory::constant(wheel.pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const JsonNode mesh = b.child("mesh");
+  const std::string type = mesh.j.value("type", "");
+  s.rigMeshRadius = type == "wheel" || type == "grouser_wheel" ? mesh.j.value("radius", 0.0) : 0.0;
+  s.rigMeshWidth = type == "wheel" || type == "grouser_wheel" ? mesh.j.value("width", 0.0) : 0.0;
+}
+
 void readRig(const JsonNode& n, SceneSpec& s) {
   RigSpec& r = s.rig;
   r.mass = n.positive("mass");
@@ -282,15 +306,16 @@ void readRig(const JsonNode& n, SceneSpec& s) {
   } else {
     r.gravity = n.positive("gravity", 9.81);
   }
-  r.radius = n.positive("radius");
-  s.wheelWidth = n.positive("width");
+  // A generated wheel states its radius and width once, in its mesh; another mesh needs them here.
+  r.radius = s.rigMeshRadius > 0 && !n.has("radius") ? s.rigMeshRadius : n.positive("radius");
+  s.wheelWidth = s.rigMeshWidth > 0 && !n.has("width") ? s.rigMeshWidth : n.positive("width");
   r.width = s.wheelWidth;
   r.speed = n.positive("speed");
   r.rampTime = n.positive("ramp_time", r.rampTime);
   r.zeta = n.number("zeta", r.zeta);
   if (r.zeta < 0) throwInput(n.file, n.field("zeta"), formatValue(r.zeta), "damping ratio must be >= 0");
   r.startX = n.number("start_x", s.bodies[0].pose.position.x());
-  r.startZ = n.number("start_z", r.radius);
+  r.startZ = n.number("start_z", s.rigPositionGiven ? s.bodies[0].pose.position.z() : r.radius);
   if (n.has("wheels")) {  // a multi-wheel carriage (tethered rover): axle (x, y) offsets [m]
     const nlohmann::json& list = n.j.at("wheels");
     if (!list.is_array() || list.empty())
@@ -443,6 +468,7 @@ SceneSpec readScene(const std::string& path, bool force) {
   }
   if (s.scenario == Scenario::WheelRig) {
     if (s.bodies.size() != 1) throwInput(path, "bodies", std::to_string(s.bodies.size()), "a wheel rig carries exactly one body");
+    readRigWheel(list.element(0), s);
     readRig(root.child("rig"), s);
   }
   log.refuseUnknown(j, path);

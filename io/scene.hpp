@@ -40,6 +40,8 @@ struct SceneSpec {
   std::vector<double> slips;   // one rig run per slip
   double rigSteadyFrom = 0.0;  // [s] start of the steady window
   double wheelWidth = 0.0;     // [m] for the Bekker reference in the summary
+  double rigMeshRadius = 0.0, rigMeshWidth = 0.0;  // [m] of a generated wheel mesh (0: another mesh)
+  bool rigPositionGiven = false;  // the wheel's position gives start_x and start_z
   // Outputs of a press scene.
   std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
   bool vdb = true, png = true, levelSet = false;

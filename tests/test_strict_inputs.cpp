@@ -44,6 +44,45 @@ TEST(StrictScene, AValidSceneReads) {
   EXPECT_EQ(errorOf(writeFile(t.file("s.json"), kScene)), "");
 }
 
+// A wheel rig places and drives its wheel: the body's pose is used (orientation_deg turns the
+// mesh into the rig's frame, position gives the start), its radius and width come from a
+// generated wheel mesh, and what the rig would ignore (a twist, a motion, a y offset) is refused.
+TEST(RigScene, TheWheelsPoseIsUsedOrRefusedNeverIgnored) {
+  TempDir t("rig_scene");
+  const std::string rig = R"({"scenario": "wheel_rig",
+    "soil": {"n": 0.63, "kc": 2370, "kphi": 63000, "c": 880, "phi": 24.8},
+    "terrain": {"spacing": 0.01, "size": [1, 0.4], "origin": [-0.3, -0.2]}, "dt": 0.01, "duration": 0.05,
+    "rig": {"mass": 10, "speed": 0.1, "slip": 0.2},
+    "bodies": [{"name": "wheel", "mesh": {"type": "wheel", "radius": 0.15, "width": 0.1}, "position": [-0.1, 0, 0.16]}]})";
+  const scm::io::SceneSpec plain = scm::io::readScene(writeFile(t.file("plain.json"), rig));
+  EXPECT_DOUBLE_EQ(plain.rig.radius, 0.15);  // from the mesh
+  EXPECT_DOUBLE_EQ(plain.wheelWidth, 0.1);
+  EXPECT_DOUBLE_EQ(plain.rig.startX, -0.1);
+  EXPECT_DOUBLE_EQ(plain.rig.startZ, 0.16);  // from the position
+  // Yawed 90 degrees, the axle runs along x: the mesh is turned, so its extent along x is the width.
+  const scm::io::SceneSpec yawed = scm::io::readScene(
+      writeFile(t.file("yawed.json"), replaced(rig, R"("position": [-0.1, 0, 0.16])",
+                                               R"("position": [-0.1, 0, 0.16], "orientation_deg": [0, 0, 90])")));
+  EXPECT_NEAR(plain.bodies[0].mesh.upper().y() - plain.bodies[0].mesh.lower().y(), 0.1, 1e-9);
+  EXPECT_NEAR(yawed.bodies[0].mesh.upper().x() - yawed.bodies[0].mesh.lower().x(), 0.1, 1e-9);
+  EXPECT_NEAR(yawed.bodies[0].mesh.upper().y() - yawed.bodies[0].mesh.lower().y(), 0.3, 1e-3);
+  const struct {
+    const char* add;
+    const char* field;
+  } refused[] = {{R"(, "velocity": [0.1, 0, 0])", "bodies[0].velocity"},
+                 {R"(, "angular_velocity": [0, 1, 0])", "bodies[0].angular_velocity"},
+                 {R"(, "motion": {"type": "constant"})", "bodies[0].motion"}};
+  for (const auto& c : refused) {
+    const std::string msg = errorOf(writeFile(
+        t.file("refused.json"), replaced(rig, R"("position": [-0.1, 0, 0.16])", std::string(R"("position": [-0.1, 0, 0.16])") + c.add)));
+    EXPECT_NE(msg.find(c.field), std::string::npos) << msg;
+    EXPECT_NE(msg.find("drives its wheel"), std::string::npos) << msg;
+  }
+  const std::string off = errorOf(
+      writeFile(t.file("off.json"), replaced(rig, R"("position": [-0.1, 0, 0.16])", R"("position": [-0.1, 0.05, 0.16])")));
+  EXPECT_NE(off.find("bodies[0].position[1]"), std::string::npos) << off;
+}
+
 TEST(StrictScene, UnknownKeysAreRefusedAtEveryLevelWithTheNearestName) {
   TempDir t("strict");
   struct Case {

@@ -32,6 +32,8 @@ RIG = {"scenario": "wheel_rig", "soil": SOIL,
        "rig": {"mass": 10, "radius": 0.15, "width": 0.1, "speed": 0.1, "slip": 0.2},
        "bodies": [{"name": "wheel", "mesh": {"type": "wheel", "radius": 0.15, "width": 0.1},
                    "position": [0, 0, 0.15]}]}
+RIG_FILE_MESH = copy.deepcopy(RIG)  # a mesh that is no generated wheel: radius and width needed in the rig
+RIG_FILE_MESH["bodies"][0]["mesh"] = {"type": "plate", "size": [0.3, 0.1], "height": 0.3}
 BEV = {"scenario": "bevameter", "soil": SOIL,
        "bevameter": {"diameters": [0.15, 0.3], "resolutions": [0.01], "methods": ["rays"], "probes": ["fine"],
                      "max_sinkage": 0.01}}
@@ -146,7 +148,7 @@ def build():
                        (PRESS, "terrain.spacing"), (PRESS, "terrain.size"), (PRESS, "bodies.0.mesh"),
                        (PRESS, "bodies.0.mesh.type"), (PRESS, "bodies.0.mesh.diameter"), (PRESS, "soil.n"),
                        (PRESS, "soil.kc"), (PRESS, "soil.kphi"), (PRESS, "soil.c"), (PRESS, "soil.phi"),
-                       (RIG, "rig"), (RIG, "rig.mass"), (RIG, "rig.radius"), (RIG, "rig.width"), (RIG, "rig.speed"),
+                       (RIG, "rig"), (RIG, "rig.mass"), (RIG_FILE_MESH, "rig.radius"), (RIG_FILE_MESH, "rig.width"), (RIG, "rig.speed"),
                        (RIG, "bodies.0.mesh.radius"), (BEV, "bevameter"), (BEV, "bevameter.diameters"),
                        (BEV, "bevameter.methods")]:
         case("missing fields", base["scenario"] + "_" + path.replace(".0.", "_").replace(".", "_"),
