@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <numbers>
@@ -19,6 +20,7 @@
 #include "engine/model.hpp"
 #include "engine/step.hpp"
 #include "engine/world.hpp"
+#include "io/soil_json.hpp"
 
 namespace scm::bench {
 
@@ -28,46 +30,14 @@ inline tbb::global_control threadLimit(std::int64_t threads) {
   return tbb::global_control(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
 }
 
-// DLR soil simulant A (docs/model.md §9).
-inline Soil dlrA() {
-  Soil s;
-  s.name = "DLR-A";
-  s.n = 0.63;
-  s.kc = 2370.0;
-  s.kphi = 63000.0;
-  s.c = 880.0;
-  s.phi = 24.8 * std::numbers::pi / 180.0;
-  s.repose = s.phi;
-  return s;
+// The shipped soil files (datasets/soils/), never their values typed again here.
+inline Soil shippedSoil(const std::string& file) {
+  const std::filesystem::path soils = std::filesystem::path(__FILE__).parent_path().parent_path() / "datasets" / "soils";
+  return io::readSoilFile((soils / file).string()).soil;
 }
-
-// Dry sand (docs/model.md §8), with Janosi-Hanamoto K 0.025 m.
-inline Soil drySand() {
-  Soil s;
-  s.name = "dry sand";
-  s.n = 1.1;
-  s.kc = 990.0;
-  s.kphi = 1528430.0;
-  s.c = 1040.0;
-  s.phi = 28.0 * std::numbers::pi / 180.0;
-  s.repose = s.phi;
-  s.shearK = 0.025;
-  return s;
-}
-
-// DLR soil simulant D (datasets/soils/dlr-d.json, docs/model.md §9), K the default 0.01 m.
-inline Soil dlrD() {
-  Soil s;
-  s.name = "DLR-D";
-  s.n = 1.8;
-  s.kc = -667500.0;
-  s.kphi = 1.92e8;
-  s.c = 300.0;
-  s.phi = 30.4 * std::numbers::pi / 180.0;
-  s.repose = s.phi;
-  s.shearK = 0.01;
-  return s;
-}
+inline Soil dlrA() { return shippedSoil("dlr-a.json"); }       // DLR soil simulant A
+inline Soil drySand() { return shippedSoil("dry-sand.json"); }  // dry sand (Wong), K 0.025 m
+inline Soil dlrD() { return shippedSoil("dlr-d.json"); }        // DLR soil simulant D, K the default 0.01 m
 
 // Grid spacing arguments are given in micrometres so that they stay integers.
 inline double metres(std::int64_t micrometres) { return double(micrometres) * 1e-6; }

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "tests/test_models.hpp"
 #include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
@@ -25,18 +26,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// DLR soil simulant A (docs/equations.md §9) with a cohesion, for the pressure terms.
+// DLR soil simulant A (datasets/soils/dlr-a.json) with its cohesion, mu = tan phi.
 ContactSoil dlrA() {
-  ContactSoil s;
-  s.n = 0.63;
-  s.kc = 2370;
-  s.kphi = 63000;
-  s.c = 880;
-  s.tanPhi = std::tan(24.8 * kPi / 180);
-  s.mu = std::tan(24.8 * kPi / 180);
-  s.vEps = 0.005;
-  s.bMin = 0.02;
-  return s;
+  const Soil soil = scm::testing::dlrA();
+  return contactSoil(soil, std::tan(soil.phi), 0.005);
 }
 
 ContactSwitches only(bool bulldozing, bool friction, PressureDirection dir = PressureDirection::Normal) {
@@ -380,13 +373,8 @@ TEST(ContactForces, BMinClampIsCounted) {
 // DLR-D's negative kc: on a tiny patch kc/b + kphi < 0 and the pressure is clamped at 0
 // instead of pulling the body into the soil; with the default b_min it stays positive.
 TEST(ContactForces, NegativeKcClampsPressureAtZero) {
-  ContactSoil dlrD;
-  dlrD.n = 1.8;
-  dlrD.kc = -6.675e5;
-  dlrD.kphi = 1.92e8;
-  dlrD.c = 300;
-  dlrD.tanPhi = std::tan(30.4 * kPi / 180);
-  dlrD.mu = dlrD.tanPhi;
+  const Soil soilD = scm::testing::dlrD();
+  ContactSoil dlrD = contactSoil(soilD, std::tan(soilD.phi), 0.005);
   const double d = 0.002, z = 0.01;
   Scene sc(6, 6, d);
   sc.rectangle(2, 2, 1, 1, [&](double, double) { return -z; }, {0, 0, -1});  // one cell: b* = d/2 = 0.001

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/test_models.hpp"
 #include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/model.hpp"
@@ -27,19 +28,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDiameter = 0.15, kRadius = 0.5 * kDiameter, kSink = 0.02;
 
-// DLR soil simulant A (docs/equations.md §9).
-Soil dlrA() {
-  Soil s;
-  s.name = "DLR-A";
-  s.n = 0.63;
-  s.kc = 2370;
-  s.kphi = 63000;
-  s.c = 880;
-  s.phi = 24.8 * kPi / 180;
-  s.repose = s.phi;
-  s.bMin = 0.02;
-  return s;
-}
+Soil dlrA() { return scm::testing::dlrA(); }  // datasets/soils/dlr-a.json
 
 Model probeModel(kernels::FootprintMethod method, double d) {
   Model m;

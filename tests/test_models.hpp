@@ -1,25 +1,28 @@
 #pragma once
-// The soil and terrain most tests run on: dry sand (docs/equations.md §8) on a flat grid.
+// The soils and terrains most tests run on: the shipped soil files (datasets/soils/, never
+// values typed again here) on flat grids.
 #include <cstdint>
-#include <numbers>
+#include <string>
 
 #include "engine/model.hpp"
+#include "io/soil_json.hpp"
 
 namespace scm::testing {
 
-// Dry sand (docs/equations.md §8): n 1.1, kc 990 N/m^(n+1), kphi 1528430 N/m^(n+2), c 1040 Pa, phi 28 deg
-// (repose the same), Janosi-Hanamoto K 0.025 m.
-inline Soil drySand() {
-  Soil s;
-  s.name = "dry sand";
-  s.n = 1.1;
-  s.kc = 990;
-  s.kphi = 1528430;
-  s.c = 1040;
-  s.phi = s.repose = 28 * std::numbers::pi / 180;
-  s.shearK = 0.025;
-  return s;
+// A soil file of datasets/soils/ (e.g. "dry-sand.json").
+inline Soil shippedSoil(const std::string& file) {
+  return io::readSoilFile(std::string(SCM_SOURCE_DIR) + "/datasets/soils/" + file).soil;
 }
+
+// Dry sand (docs/equations.md §9): n 1.1, kc 990 N/m^(n+1), kphi 1528430 N/m^(n+2), c 1040 Pa, phi 28 deg
+// (repose the same), Janosi-Hanamoto K 0.025 m.
+inline Soil drySand() { return shippedSoil("dry-sand.json"); }
+
+// DLR soil simulant A: n 0.63, kc 2370, kphi 63000, c 880 Pa, phi = repose 24.8 deg.
+inline Soil dlrA() { return shippedSoil("dlr-a.json"); }
+
+// DLR soil simulant D: n 1.8, kc -6.675e5 (negative), kphi 1.92e8, c 300 Pa, phi 30.4 deg.
+inline Soil dlrD() { return shippedSoil("dlr-d.json"); }
 
 // Dry sand on a flat terrain (h0 = 0) of spacing d [m], nx x ny nodes, node (0, 0) at (x0, y0) [m].
 inline Model drySandTerrain(double d, std::int64_t nx, std::int64_t ny, double x0, double y0) {
@@ -33,15 +36,10 @@ inline Model drySandTerrain(double d, std::int64_t nx, std::int64_t ny, double x
   return m;
 }
 
-// DLR soil simulant A's values as the deformation tests use them (n 0.63, kc 2370, kphi
-// 63000, c 880 Pa, phi = repose 24.8 deg) on a flat lx x ly terrain [m] centred on the origin.
+// DLR soil simulant A on a flat lx x ly terrain [m] centred on the origin.
 inline Model dlrATerrain(double d, double lx, double ly) {
   Model m;
-  m.soil.n = 0.63;
-  m.soil.kc = 2370;
-  m.soil.kphi = 63000;
-  m.soil.c = 880;
-  m.soil.phi = m.soil.repose = 24.8 * std::numbers::pi / 180;
+  m.soil = dlrA();
   m.grid.spacing = d;
   m.grid.nx = std::int64_t(lx / d) + 1;
   m.grid.ny = std::int64_t(ly / d) + 1;

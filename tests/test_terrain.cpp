@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/test_models.hpp"
 #include "engine/mesh_generators.hpp"
 #include "engine/step.hpp"
 #include "engine/world.hpp"
@@ -28,15 +29,7 @@ std::size_t residentBytes() {
   return resident * std::size_t(sysconf(_SC_PAGESIZE));
 }
 
-scm::Soil dlrA() {
-  scm::Soil s;
-  s.n = 0.63;
-  s.kc = 2370;
-  s.kphi = 63000;
-  s.c = 880;
-  s.phi = s.repose = 24.8 * std::numbers::pi / 180;
-  return s;
-}
+scm::Soil dlrA() { return scm::testing::dlrA(); }  // datasets/soils/dlr-a.json
 
 }  // namespace
 
