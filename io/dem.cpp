@@ -83,7 +83,7 @@ std::string readWholeFile(const std::string& path, const char* field) {
   return s;
 }
 
-// --- PNG (libpng) ----------------------------------------------------------------------------
+// --- PNG writer (libpng; the reader is GDAL's PNG driver, io/dem_gdal.cpp) ------------------
 // libpng reports errors by longjmp. The functions that call setjmp below hold only trivially
 // destructible locals and all state lives in a plain struct owned by the caller, so the jump
 // skips no C++ destructor; the caller turns the saved message into an InputError afterwards.
@@ -105,27 +105,6 @@ void pngError(png_structp png, png_const_charp msg) {
 }
 void pngWarning(png_structp, png_const_charp) {}  // warnings are not failures; keep stderr quiet
 
-bool pngReadHeader(PngCtx* c) {
-  if (setjmp(png_jmpbuf(c->png))) return false;
-  png_init_io(c->png, c->fp);
-  png_set_sig_bytes(c->png, 8);
-  png_read_info(c->png, c->info);
-  int interlace = 0, compression = 0, filter = 0;
-  png_get_IHDR(c->png, c->info, &c->width, &c->height, &c->bitDepth, &c->colorType, &interlace, &compression,
-               &filter);
-  png_set_interlace_handling(c->png);  // png_read_image then de-interlaces Adam7
-  png_read_update_info(c->png, c->info);
-  c->rowBytes = png_get_rowbytes(c->png, c->info);
-  return true;
-}
-
-bool pngReadImage(PngCtx* c, png_bytepp rows) {
-  if (setjmp(png_jmpbuf(c->png))) return false;
-  png_read_image(c->png, rows);
-  png_read_end(c->png, nullptr);  // reaches IEND: a truncated file fails here, not silently
-  return true;
-}
-
 bool pngWriteImage(PngCtx* c, png_bytepp rows) {
   if (setjmp(png_jmpbuf(c->png))) return false;
   png_init_io(c->png, c->fp);
@@ -138,13 +117,6 @@ bool pngWriteImage(PngCtx* c, png_bytepp rows) {
 }
 
 // Releases libpng state and the file on every path out, including after a longjmp.
-struct PngReadGuard {
-  PngCtx& c;
-  ~PngReadGuard() {
-    if (c.png) png_destroy_read_struct(&c.png, c.info ? &c.info : nullptr, nullptr);
-    if (c.fp) std::fclose(c.fp);
-  }
-};
 struct PngWriteGuard {
   PngCtx& c;
   ~PngWriteGuard() {
@@ -252,70 +224,6 @@ scm::ElevationGrid readEsriAscii(const std::string& path) {
   std::string_view extra;
   if (tok.next(extra))
     throwInput(path, "data", std::string(extra), "more values than ncols x nrows (" + std::to_string(count) + ")");
-  return g;
-}
-
-scm::ElevationGrid readPng16(const std::string& path, const PngDemOptions& opt) {
-  if (!std::isfinite(opt.cell) || opt.cell <= 0)
-    throwInput(path, "cell", formatValue(opt.cell), "pixel size must be a finite number > 0 m");
-  if (!std::isfinite(opt.x0)) throwInput(path, "x0", formatValue(opt.x0), "must be finite");
-  if (!std::isfinite(opt.y0)) throwInput(path, "y0", formatValue(opt.y0), "must be finite");
-  if (!(std::abs(opt.zmin) <= kMaxDemHeight)) throwInput(path, "zmin", formatValue(opt.zmin), "must be finite and within +-1e5 m");
-  if (!(std::abs(opt.zmax) <= kMaxDemHeight)) throwInput(path, "zmax", formatValue(opt.zmax), "must be finite and within +-1e5 m");
-  if (opt.zmax < opt.zmin)
-    throwInput(path, "zmax", formatValue(opt.zmax), "must be >= zmin = " + formatValue(opt.zmin));
-
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throwInput(path, "dem", path, "file not found");
-  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, "dem", path, "not a regular file");
-
-  PngCtx c;
-  PngReadGuard guard{c};
-  c.fp = std::fopen(path.c_str(), "rb");
-  if (!c.fp) throwInput(path, "dem", path, "cannot open file");
-  png_byte sig[8] = {};
-  if (std::fread(sig, 1, 8, c.fp) != 8 || png_sig_cmp(sig, 0, 8) != 0)
-    throwInput(path, "dem", path, "not a PNG file");
-  c.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, pngError, pngWarning);
-  if (!c.png) throwInput(path, "dem", path, "libpng: cannot create read struct");
-  c.info = png_create_info_struct(c.png);
-  if (!c.info) throwInput(path, "dem", path, "libpng: cannot create info struct");
-  if (!pngReadHeader(&c)) throwInput(path, "dem", path, std::string("libpng: ") + c.msg);
-
-  if (c.bitDepth != 16 || c.colorType != PNG_COLOR_TYPE_GRAY)
-    throwInput(path, "png format",
-               "bit depth " + std::to_string(c.bitDepth) + ", colour type " + std::to_string(c.colorType),
-               "16-bit greyscale PNG required");
-  if (c.width < 2) throwInput(path, "width", std::to_string(c.width), "must be >= 2 pixels");
-  if (c.height < 2) throwInput(path, "height", std::to_string(c.height), "must be >= 2 pixels");
-  const std::uint64_t count = std::uint64_t(c.width) * std::uint64_t(c.height);
-  if (count > kMaxSamples)
-    throwInput(path, "width x height", std::to_string(c.width) + " x " + std::to_string(c.height),
-               "image too large for a DEM");
-  if (c.rowBytes != std::size_t(c.width) * 2)
-    throwInput(path, "png format", std::to_string(c.rowBytes) + " bytes per row", "unexpected row size");
-
-  std::vector<png_byte> pixels(std::size_t(c.height) * c.rowBytes);
-  std::vector<png_bytep> rows(c.height);
-  for (png_uint_32 r = 0; r < c.height; ++r) rows[r] = pixels.data() + std::size_t(r) * c.rowBytes;
-  if (!pngReadImage(&c, rows.data())) throwInput(path, "dem", path, std::string("libpng: ") + c.msg);
-
-  scm::ElevationGrid g;
-  g.nx = int(c.width);
-  g.ny = int(c.height);
-  g.x0 = opt.x0;
-  g.y0 = opt.y0;
-  g.cell = opt.cell;
-  g.z.resize(count);
-  const double step = (opt.zmax - opt.zmin) / 65535.0;  // [m per grey level]
-  for (int r = 0; r < g.ny; ++r) {
-    const png_byte* row = rows[std::size_t(r)];
-    const int j = g.ny - 1 - r;  // row 0 is north
-    for (int i = 0; i < g.nx; ++i) {
-      const unsigned v = (unsigned(row[2 * i]) << 8) | unsigned(row[2 * i + 1]);  // PNG is big-endian
-      g.z[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)] = opt.zmin + v * step;
-    }
-  }
   return g;
 }
 

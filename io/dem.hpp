@@ -24,7 +24,7 @@ struct PngDemOptions {
   double zmin = 0.0, zmax = 1.0;  // heights of grey values 0 and 65535 [m], zmax >= zmin
 };
 
-// 16-bit greyscale PNG: z = zmin + v / 65535 (zmax - zmin). Pixel (col, row) with row 0 =
+// 16-bit greyscale PNG, read with GDAL's PNG driver (io/dem_gdal.cpp): z = zmin + v / 65535 (zmax - zmin). Pixel (col, row) with row 0 =
 // north (largest y) is sample (i, j) = (col, height - 1 - row). Requires width, height >= 2.
 // 8-bit, colour or alpha PNG -> InputError ("16-bit greyscale PNG required").
 scm::ElevationGrid readPng16(const std::string& path, const PngDemOptions& opt);

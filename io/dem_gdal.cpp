@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -45,11 +47,77 @@ struct QuietGdal {
   }
 };
 
-}  // namespace
-
-scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& opt) {
+void registerDrivers() {
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
+}
+
+// A PNG ends with its IEND chunk (length 0, type, CRC): GDAL reads a file cut just before it
+// without a word, scm refuses it as truncated (the last 12 bytes must be exactly that chunk).
+bool endsWithIend(const std::string& path) {
+  static const unsigned char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f || f.tellg() < std::streamoff(sizeof kIend)) return false;
+  f.seekg(-std::streamoff(sizeof kIend), std::ios::end);
+  unsigned char tail[12] = {};
+  f.read(reinterpret_cast<char*>(tail), sizeof tail);
+  return f && std::equal(tail, tail + 12, kIend);
+}
+
+}  // namespace
+
+// 16-bit greyscale PNG through GDAL's PNG driver (which reads with libpng, CRCs checked).
+scm::ElevationGrid readPng16(const std::string& path, const PngDemOptions& opt) {
+  if (!std::isfinite(opt.cell) || opt.cell <= 0)
+    throwInput(path, "cell", formatValue(opt.cell), "pixel size must be a finite number > 0 m");
+  if (!std::isfinite(opt.x0)) throwInput(path, "x0", formatValue(opt.x0), "must be finite");
+  if (!std::isfinite(opt.y0)) throwInput(path, "y0", formatValue(opt.y0), "must be finite");
+  if (!(std::abs(opt.zmin) <= kMaxDemHeight)) throwInput(path, "zmin", formatValue(opt.zmin), "must be finite and within +-1e5 m");
+  if (!(std::abs(opt.zmax) <= kMaxDemHeight)) throwInput(path, "zmax", formatValue(opt.zmax), "must be finite and within +-1e5 m");
+  if (opt.zmax < opt.zmin)
+    throwInput(path, "zmax", formatValue(opt.zmax), "must be >= zmin = " + formatValue(opt.zmin));
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throwInput(path, "dem", path, "file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, "dem", path, "not a regular file");
+  registerDrivers();
+  const QuietGdal quiet;
+  static const char* const kPng[] = {"PNG", nullptr};
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::FromHandle(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kPng, nullptr, nullptr)));
+  if (!ds) throwInput(path, "dem", path, "not a PNG file" + QuietGdal::last());
+  GDALRasterBand* band = ds->GetRasterCount() >= 1 ? ds->GetRasterBand(1) : nullptr;
+  const GDALDataType type = band ? band->GetRasterDataType() : GDT_Unknown;
+  if (ds->GetRasterCount() != 1 || type != GDT_UInt16 || band->GetColorTable())
+    throwInput(path, "png format",
+               std::to_string(ds->GetRasterCount()) + " band(s) of " + GDALGetDataTypeName(type),
+               "16-bit greyscale PNG required");
+  const int W = ds->GetRasterXSize(), H = ds->GetRasterYSize();
+  if (W < 2) throwInput(path, "width", std::to_string(W), "must be >= 2 pixels");
+  if (H < 2) throwInput(path, "height", std::to_string(H), "must be >= 2 pixels");
+  if (double(W) * double(H) > double(std::uint64_t(1) << 28))
+    throwInput(path, "width x height", std::to_string(W) + " x " + std::to_string(H), "image too large for a DEM");
+  std::vector<std::uint16_t> pixels(std::size_t(W) * std::size_t(H));
+  if (band->RasterIO(GF_Read, 0, 0, W, H, pixels.data(), W, H, GDT_UInt16, 0, 0, nullptr) != CE_None)
+    throwInput(path, "dem", path, "cannot read the pixels" + QuietGdal::last());
+  if (!endsWithIend(path)) throwInput(path, "dem", path, "truncated: the file does not end with its IEND chunk");
+  scm::ElevationGrid g;
+  g.nx = W;
+  g.ny = H;
+  g.x0 = opt.x0;
+  g.y0 = opt.y0;
+  g.cell = opt.cell;
+  g.z.resize(pixels.size());
+  const double step = (opt.zmax - opt.zmin) / 65535.0;  // [m per grey level]
+  for (int r = 0; r < H; ++r) {
+    const int j = H - 1 - r;  // row 0 is north
+    for (int i = 0; i < W; ++i)
+      g.z[std::size_t(j) * std::size_t(W) + std::size_t(i)] = opt.zmin + pixels[std::size_t(r) * std::size_t(W) + std::size_t(i)] * step;
+  }
+  return g;
+}
+
+scm::ElevationGrid readGdalDem(const std::string& path, const GdalDemOptions& opt) {
+  registerDrivers();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throwInput(path, "file", path, "file not found");
   if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, "file", path, "not a regular file");

@@ -1,4 +1,5 @@
-// libFuzzer harness: the DEM readers (io/dem.cpp: ESRI ASCII grids and 16-bit PNGs). The
+// libFuzzer harness: the DEM readers (io/dem.cpp: ESRI ASCII grids; io/dem_gdal.cpp: 16-bit PNGs
+// through GDAL's PNG driver). The
 // first byte picks the reader; the rest is the file. A refused input must be an
 // scm::InputError. Seeds: tests/fuzz/seeds/dem.
 #include <cstdint>
