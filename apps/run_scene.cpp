@@ -106,7 +106,7 @@ void runBevameterScene(SceneRun& run) {
   (void)scenePath, (void)plot, (void)timing, (void)runPeak;
   Progress bar("bevameter", opt.progress);
   const scm::BevameterResult r =
-      scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter, std::ref(bar));
+      scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter().spec, std::ref(bar));
   bar.finish();
   for (const auto& c : r.cases) {
     timing.steps += c.steps;
@@ -128,7 +128,7 @@ void runBevameterScene(SceneRun& run) {
         id.resolution, 100 * (id.identified.n / scene.model.soil.n - 1),
         100 * (id.identified.kc / scene.model.soil.kc - 1), 100 * (id.identified.kphi / scene.model.soil.kphi - 1));
   for (auto& [m, e] : summary["max_force_error"].items())
-    say(report, "max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter.fitMinSinkage, m.c_str(),
+    say(report, "max force error (fine probe, z >= %g m) %-8s %.4f%%\n", scene.bevameter().spec.fitMinSinkage, m.c_str(),
         100 * e.get<double>());
 }
 
@@ -144,11 +144,12 @@ void runRigScene(SceneRun& run) {
   nlohmann::json& summary = run.summary;
   std::uint64_t& runPeak = run.runPeak;
   (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  const scm::io::WheelRigScene& rs = scene.wheelRig();
   Progress bar("slip sweep", opt.progress);
-  scm::WheelSpec wheel{scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps};
+  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps};
   // Each case's deformed terrain, written as its case ends (cases run in parallel).
   std::mutex written;
-  std::vector<nlohmann::json> terrains(scene.slips.size());
+  std::vector<nlohmann::json> terrains(rs.slips.size());
   std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
   std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
   scm::ErosionState::Totals erosion;  // over the cases
@@ -190,26 +191,26 @@ void runRigScene(SceneRun& run) {
     }
     terrains[c] = t;
   };
-  std::vector<double> caseSlips = scene.slips;  // the sweep's case order
+  std::vector<double> caseSlips = rs.slips;  // the sweep's case order
   std::sort(caseSlips.begin(), caseSlips.end());
-  scm::io::RigSeriesWriter series(out, caseSlips, scene.seriesEvery);
+  scm::io::RigSeriesWriter series(out, caseSlips, rs.seriesEvery);
   std::vector<scm::StageTimes> seriesTime(caseSlips.size());  // per case: no shared sum across threads
   auto sample = [&](std::size_t c, const scm::RigSample& s) {
     const scm::StageClock clock(seriesTime[c].output);
     series.add(c, s);
   };
-  const auto sweep = scm::runSlipSweep(scene.model, wheel, scene.rig, scene.slips, scene.dt, scene.steps,
-                                       scene.rigSteadyFrom, std::ref(bar), terrain, sample);
+  const auto sweep = scm::runSlipSweep(scene.model, wheel, rs.rig, rs.slips, rs.dt, rs.steps,
+                                       rs.steadyFrom, std::ref(bar), terrain, sample);
   for (const auto& t : seriesTime) timing.stages += t;
   bar.finish();
-  const double W = scene.rig.mass * scene.rig.gravity;  // [N]
-  const double perWheel = W / double(scene.rig.wheelOffsets.size());
+  const double W = rs.rig.mass * rs.rig.gravity;  // [N]
+  const double perWheel = W / double(rs.rig.wheelOffsets.size());
   {
     const scm::StageClock clock(timing.stages.output);
     std::vector<double> bekkerBstar;
     for (const auto& p : sweep)
-      bekkerBstar.push_back(p.bstar() > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius,
-                                                                 scene.wheelWidth, p.bstar())
+      bekkerBstar.push_back(p.bstar() > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, rs.rig.radius,
+                                                                 rs.wheelWidth, p.bstar())
                                             : 0.0);
     summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerBstar);
     series.finish();
@@ -219,20 +220,20 @@ void runRigScene(SceneRun& run) {
       {"touched_nodes", touchedNodes},
       {"bytes", terrainBytes},
       {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
-      {"cases", scene.slips.size()}};
+      {"cases", rs.slips.size()}};
   summary["footprint"] = {{"subcell_footprints", subcellSteps},
                           {"sampled_fallbacks", subcellFallbacks},
                           {"node_rays_walked", raysWalked},
                           {"node_rays_cast", raysCast},
                           {"node_rays_outside", raysOutside}};
   summary["erosion"] = scm::io::erosionSummary(erosion);
-  summary["bekker_exact"] = bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth);
+  summary["bekker_exact"] = bekkerExactSinkage(scene.model.soil, perWheel, rs.rig.radius, rs.wheelWidth);
   // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
   double bstar = 0.0;
   for (const auto& p : sweep) bstar += p.bstar() / double(sweep.size());
   summary["bstar"] = bstar;
   summary["bekker_exact_bstar"] =
-      bstar > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, scene.rig.radius, scene.wheelWidth, bstar) : 0.0;
+      bstar > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, rs.rig.radius, rs.wheelWidth, bstar) : 0.0;
   say(report, "%-8s %12s %12s %12s %12s\n", "slip", "pull [N]", "torque [Nm]", "sinkage [mm]", "drift [N]");
   for (const auto& p : sweep)
     say(report, "%-8.3f %12.3f %12.4f %12.3f %12.3f\n", p.slip, p.drawbarPull, p.torque, 1e3 * p.sinkage,
@@ -241,7 +242,7 @@ void runRigScene(SceneRun& run) {
   say(report,
       "Bekker sinkage (exact geometry, load per wheel %.1f N): %.3f mm with b = the width %.3f m, %.3f mm "
       "with the run's b* %.4f m\n",
-      perWheel, 1e3 * summary["bekker_exact"].get<double>(), scene.wheelWidth,
+      perWheel, 1e3 * summary["bekker_exact"].get<double>(), rs.wheelWidth,
       1e3 * summary["bekker_exact_bstar"].get<double>(), bstar);
   if (plot && sweep.size() > 1) {
     summary["files"]["plot"] = "sweep.png";
@@ -261,9 +262,10 @@ void runPrescribedScene(SceneRun& run) {
   nlohmann::json& summary = run.summary;
   std::uint64_t& runPeak = run.runPeak;
   (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  const scm::io::PrescribedScene& ps = scene.prescribed();
   scm::World world;
   std::vector<scm::Trajectory> paths;
-  for (const auto& b : scene.bodies) {
+  for (const auto& b : ps.bodies) {
     scm::addBody(scene.model, world, scm::BodyModel(b.name, b.mesh, b.mu, b.vEps));
     world.bodies.back().setPose(b.pose);
     world.bodies.back().setTwist(b.twist);
@@ -291,12 +293,12 @@ void runPrescribedScene(SceneRun& run) {
   for (const auto& b : scene.model.bodies) names.push_back(b.name());
   scm::io::PrescribedSeriesWriter series(out, scene, names);  // streamed: nothing kept per step
   const scm::PrescribedResult r = scm::runPrescribed(
-      scene.model, world, paths, scene.dt, scene.steps,
+      scene.model, world, paths, ps.dt, ps.steps,
       [&](std::size_t k, double t) {
-        bar(k + 1, std::size_t(scene.steps));
-        while (nextSnapshot < scene.snapshotTimes.size() && t >= scene.snapshotTimes[nextSnapshot] - 0.5 * scene.dt) {
+        bar(k + 1, std::size_t(ps.steps));
+        while (nextSnapshot < ps.snapshotTimes.size() && t >= ps.snapshotTimes[nextSnapshot] - 0.5 * ps.dt) {
           char tag[32];
-          std::snprintf(tag, sizeof tag, "t%.4f", scene.snapshotTimes[nextSnapshot++]);
+          std::snprintf(tag, sizeof tag, "t%.4f", ps.snapshotTimes[nextSnapshot++]);
           snapshot(tag, t);
         }
       },
@@ -358,7 +360,7 @@ nlohmann::json runScene(const std::string& scenePath, const std::string& outArg,
   nlohmann::json summary;
   std::uint64_t runPeak = 0;  // peak RSS before the final terrain export [bytes]
   SceneRun run{scenePath, out, scene, opt, timing, summary, runPeak};
-  kRunners[static_cast<int>(scene.scenario)](run);
+  kRunners[static_cast<int>(scene.scenario())](run);
   summary["scene"] = scenePath;
   summary["name"] = scene.name;
   summary["soil"] = {{"name", scene.model.soil.name}, {"file", scene.soilFile}};

@@ -8,7 +8,7 @@ namespace scm::app {
 int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, const std::vector<SweepPoint>& sweep,
                        double load, const TrustLimits& limits) {
   int count = 0;
-  const double window = double(scene.steps) * scene.dt - scene.rigSteadyFrom;  // [s]
+  const double window = double(scene.wheelRig().steps) * scene.wheelRig().dt - scene.wheelRig().steadyFrom;  // [s]
   auto warn = [&](const SweepPoint& p, const char* what) {
     std::fprintf(stderr, "scm: warning: %s: slip %.3f: %s\n", file.c_str(), p.slip, what);
     ++count;
@@ -23,7 +23,7 @@ int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, cons
       std::snprintf(line, sizeof line,
                     "a wheel had no contact in %.1f %% of the steady window's steps (from %g s): its means hide "
                     "bouncing (a smaller dt or a finer carriage step steadies it)",
-                    100.0 * p.contactLostShare, scene.rigSteadyFrom);
+                    100.0 * p.contactLostShare, scene.wheelRig().steadyFrom);
       warn(p, line);
     }
     if (steadyTest && p.verticalForceMax - p.verticalForceMin > limits.forceSwing * load) {
@@ -39,21 +39,21 @@ int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, cons
                     "lengthen 'duration' or move 'rig.steady_from'",
                     p.sinkageTrend > 0.0 ? "grows" : "falls", 1e3 * std::abs(p.sinkageTrend),
                     100.0 * std::abs(p.sinkageTrend) * window / std::max(std::abs(p.sinkage), 1e-300),
-                    scene.rigSteadyFrom);
+                    scene.wheelRig().steadyFrom);
       warn(p, line);
     }
     if (steadyTest && std::abs(p.drawbarPullDrift) > limits.drift * std::max(std::abs(p.drawbarPull), 0.05 * load)) {
       std::snprintf(line, sizeof line,
                     "the drawbar pull drifts by %.3g N across the steady window (from %g s); lengthen 'duration' or "
                     "move 'rig.steady_from'",
-                    p.drawbarPullDrift, scene.rigSteadyFrom);
+                    p.drawbarPullDrift, scene.wheelRig().steadyFrom);
       warn(p, line);
     }
-    if (p.sinkageMax > scene.rig.radius) {
+    if (p.sinkageMax > scene.wheelRig().rig.radius) {
       std::snprintf(line, sizeof line,
                     "the wheel sinks %.1f mm, deeper than its radius %.1f mm: outside the model's validity (Bekker's "
                     "pressure-sinkage law and a footprint on the wheel's lower half); a lighter load or a wider wheel",
-                    1e3 * p.sinkageMax, 1e3 * scene.rig.radius);
+                    1e3 * p.sinkageMax, 1e3 * scene.wheelRig().rig.radius);
       warn(p, line);
     }
   }

@@ -52,8 +52,8 @@ std::string count(double x) {
 
 WorkEstimate estimateWork(const io::SceneSpec& scene) {
   WorkEstimate e;
-  if (scene.scenario == io::Scenario::Bevameter) {
-    const BevameterSpec& b = scene.bevameter;
+  if (scene.scenario() == io::Scenario::Bevameter) {
+    const BevameterSpec& b = scene.bevameter().spec;
     const double steps = std::ceil(b.maxSinkage / b.sinkageStep);
     const double perCaseSet = double(b.methods.size() * b.probes.size());
     for (double D : b.diameters)
@@ -72,15 +72,17 @@ WorkEstimate estimateWork(const io::SceneSpec& scene) {
     const double terrainNodes = double(scene.model.grid.nx) * double(scene.model.grid.ny);
     const double d = scene.model.grid.spacing;
     double window = 0.0, tris = 0.0;
-    const std::size_t wheels = scene.scenario == io::Scenario::WheelRig ? std::max<std::size_t>(1, scene.rig.wheelOffsets.size()) : 1;
-    for (const io::BodySpec& b : scene.bodies) {
+    const bool rig = scene.scenario() == io::Scenario::WheelRig;
+    const std::size_t wheels = rig ? std::max<std::size_t>(1, scene.wheelRig().rig.wheelOffsets.size()) : 1;
+    const std::vector<io::BodySpec> rigWheel = rig ? std::vector<io::BodySpec>{scene.wheelRig().wheel} : std::vector<io::BodySpec>{};
+    for (const io::BodySpec& b : rig ? rigWheel : scene.prescribed().bodies) {
       double r = 0.0;
       for (const Eigen::Vector3d& v : b.mesh.vertices) r = std::max(r, v.norm());
       window += double(wheels) * windowOf(r, d, terrainNodes);
       tris += double(wheels) * double(b.mesh.triangles.size());
     }
-    const double cases = scene.scenario == io::Scenario::WheelRig ? double(std::max<std::size_t>(1, scene.slips.size())) : 1.0;
-    e.steps = double(scene.steps) * cases;
+    const double cases = rig ? double(std::max<std::size_t>(1, scene.wheelRig().slips.size())) : 1.0;
+    e.steps = double(rig ? scene.wheelRig().steps : scene.prescribed().steps) * cases;
     e.nodeSteps = e.steps * window;
     e.windowNodes = window;
     e.triangles = tris;
@@ -94,7 +96,7 @@ WorkEstimate estimateWork(const io::SceneSpec& scene) {
 std::string checkWork(const io::SceneSpec& scene, const WorkEstimate& e, bool force, double maxSeconds,
                       double memoryBytes) {
   const double memory = memoryBytes > 0.0 ? memoryBytes : physicalMemory();
-  const bool bev = scene.scenario == io::Scenario::Bevameter;
+  const bool bev = scene.scenario() == io::Scenario::Bevameter;
   const std::string what = count(e.steps) + " steps x ~" + count(e.windowNodes) + " window nodes";
   if (e.bytes > 0.75 * memory) {
     const bool meshes = e.triangles * kBytesPerTriangle > e.windowNodes * kBytesPerWindowNode;

@@ -145,28 +145,28 @@ void BM_ErosionScene(benchmark::State& state) {
   auto limit = threadLimit(state.range(1));
   const io::SceneSpec scene = wheelScene(state.range(0));
   std::vector<int> passes;
-  passes.reserve(std::size_t(scene.steps));
+  passes.reserve(std::size_t(scene.wheelRig().steps));
   int capped = 0;
   double pull = 0.0, sinkage = 0.0, steady = 0.0, moved = 0.0, tiles = 0.0, sweeps = 0.0;
   StageTimes times;
   const OtherLoad other;
   Model m = scene.model;
-  m.bodies.emplace_back("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps);
+  m.bodies.emplace_back("wheel", scene.wheelRig().wheel.mesh, scene.wheelRig().wheel.mu, scene.wheelRig().wheel.vEps);
   for (auto _ : state) {
     World w = makeWorld(m);
-    RigSpec rig = scene.rig;
-    rig.slip = scene.slips[0];
-    RigRun run(m, w, rig, scene.dt);
+    RigSpec rig = scene.wheelRig().rig;
+    rig.slip = scene.wheelRig().slips[0];
+    RigRun run(m, w, rig, scene.wheelRig().dt);
     passes.clear();
     capped = 0;
     pull = sinkage = steady = tiles = sweeps = 0.0;
-    for (int k = 0; k < scene.steps; ++k) {
+    for (int k = 0; k < scene.wheelRig().steps; ++k) {
       const RigSample s = run.step();
       passes.push_back(w.erosion.iterations);
       capped += w.erosion.converged ? 0 : 1;
       tiles += loadedTiles(w.erosion);
       sweeps += tileSweeps(w.erosion);
-      if (s.time < scene.rigSteadyFrom) continue;
+      if (s.time < scene.wheelRig().steadyFrom) continue;
       pull += s.drawbarPull;
       sinkage += s.sinkage;
       steady += 1;
@@ -202,12 +202,12 @@ void BM_ErosionRig(benchmark::State& state) {
   const io::SceneSpec scene = wheelScene(state.range(0));
   Model m = scene.model;
   World w;
-  addBody(m, w, BodyModel("wheel", scene.bodies[0].mesh, scene.bodies[0].mu, scene.bodies[0].vEps));
+  addBody(m, w, BodyModel("wheel", scene.wheelRig().wheel.mesh, scene.wheelRig().wheel.mu, scene.wheelRig().wheel.vEps));
   Model rest = m;
   rest.options.deformation.erosion = false;
-  RigSpec rig = scene.rig;
-  rig.slip = scene.slips[0];
-  RigRun run(rest, w, rig, scene.dt);
+  RigSpec rig = scene.wheelRig().rig;
+  rig.slip = scene.wheelRig().slips[0];
+  RigRun run(rest, w, rig, scene.wheelRig().dt);
   for (int k = 0; k < 2000; ++k) {
     run.step();
     erodeSoil(m, w);

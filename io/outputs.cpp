@@ -146,7 +146,7 @@ nlohmann::json writeBevameterOutputs(const std::string& dir, const SceneSpec& sc
           {"max_force_error", maxErr},
           {"cases", cases},
           {"paper_table2", paperTable2()},
-          {"fit_min_sinkage", scene.bevameter.fitMinSinkage},
+          {"fit_min_sinkage", scene.bevameter().spec.fitMinSinkage},
           {"files", {{"curves", "bevameter_curves.csv"}, {"identification", "identification.csv"}}}};
 }
 
@@ -159,7 +159,7 @@ nlohmann::json writePrescribedOutputs(const std::string& dir, const SceneSpec& s
   for (std::size_t b = 0; b < stats.size(); ++b) {
     const PrescribedSample& last = stats[b].last;
     nonFinite += stats[b].nonFinite;
-    bodies.push_back({{"name", scene.bodies[b].name},
+    bodies.push_back({{"name", scene.prescribed().bodies[b].name},
                       {"final_force", {last.wrench.force.x(), last.wrench.force.y(), last.wrench.force.z()}},
                       {"final_moment", {last.wrench.moment.x(), last.wrench.moment.y(), last.wrench.moment.z()}},
                       {"max_sinkage", stats[b].maxSinkage},
@@ -174,7 +174,7 @@ nlohmann::json writePrescribedOutputs(const std::string& dir, const SceneSpec& s
     for (std::size_t b = 0; b < stats.size(); ++b) {
       const auto& st = stats[b];
       const double c = st.steadySteps > 0 ? double(st.steadySteps) : 1.0;
-      wheels.push_back({{"name", scene.bodies[b].name},
+      wheels.push_back({{"name", scene.prescribed().bodies[b].name},
                         {"displaced_volume", st.steadyDisplaced / c},
                         {"refill_volume", st.steadyRefill / c},
                         {"rolling_resistance", st.steadyRolling / c},
@@ -183,14 +183,14 @@ nlohmann::json writePrescribedOutputs(const std::string& dir, const SceneSpec& s
                         {"total_displaced_from_ruts", double(world.ruts.removedFromRuts[b]) * cell},
                         {"total_refill_onto_rut", double(world.ruts.refillOnto[b]) * cell},
                         {"steady_from", series.steadyFrom()},
-                        {"steady_x", scene.steadyX},
+                        {"steady_x", scene.prescribed().steadyX},
                         {"steady_steps", st.steadySteps}});
     }
   }
   const double touched = double(world.terrain.touchedNodes());
   return {{"scenario", "press"},
-          {"steps", scene.steps},
-          {"dt", scene.dt},
+          {"steps", scene.prescribed().steps},
+          {"dt", scene.prescribed().dt},
           {"bodies", bodies},
           {"volume", volumeSummary(scene, world)},
           {"erosion",
@@ -228,8 +228,8 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
     nlohmann::json wheels = nlohmann::json::array();
     for (std::size_t k = 0; k < p.wheels.size(); ++k) {
       const RigWheelSample& w = p.wheels[k];
-      wheels.push_back({{"x_offset", scene.rig.wheelOffsets[k].x()},
-                        {"y_offset", scene.rig.wheelOffsets[k].y()},
+      wheels.push_back({{"x_offset", scene.wheelRig().rig.wheelOffsets[k].x()},
+                        {"y_offset", scene.wheelRig().rig.wheelOffsets[k].y()},
                         {"drawbar_pull", w.drawbarPull}, {"torque", w.torque}, {"vertical_force", w.verticalForce},
                         {"sinkage", w.sinkage}, {"rolling_resistance", w.rolling},
                         {"surface_ahead", w.surfaceAhead}, {"sinkage_below_met_surface", w.sinkageBelowMet}});
@@ -262,7 +262,7 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
   for (const SweepPoint& p : sweep)
     for (std::size_t k = 0; k < p.wheels.size(); ++k) {
       const RigWheelSample& w = p.wheels[k];
-      const Eigen::Vector2d& o = scene.rig.wheelOffsets[k];
+      const Eigen::Vector2d& o = scene.wheelRig().rig.wheelOffsets[k];
       perWheel << num(p.slip) << ',' << k << ',' << num(o.x()) << ',' << num(o.y()) << ',' << num(w.drawbarPull) << ','
                << num(w.torque) << ',' << num(w.verticalForce) << ',' << num(w.rolling) << ',' << num(w.sinkage) << ','
                << num(w.surfaceAhead) << ',' << num(w.sinkageBelowMet) << '\n';
@@ -271,8 +271,8 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
   writeFileAtomic(dir, "sweep_wheels.csv", perWheel.str());
   nlohmann::json out = {{"scenario", "wheel_rig"},
                         {"sweep", list},
-                        {"load", scene.rig.mass * scene.rig.gravity},
-                        {"steady_from", scene.rigSteadyFrom},
+                        {"load", scene.wheelRig().rig.mass * scene.wheelRig().rig.gravity},
+                        {"steady_from", scene.wheelRig().steadyFrom},
                         {"files", {{"series", "rig_series.csv"}, {"sweep", "sweep.csv"}, {"wheels", "sweep_wheels.csv"}}}};
   if (sweep.size() == 1) {  // a single case: its steady values at the top level
     out["sinkage"] = sweep[0].sinkage;

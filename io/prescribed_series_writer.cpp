@@ -16,8 +16,9 @@ constexpr const char* kName = "series.csv";
 }  // namespace
 
 PrescribedSeriesWriter::PrescribedSeriesWriter(const std::string& dir, const SceneSpec& scene, std::vector<std::string> bodyNames)
-    : dir_(dir), names_(std::move(bodyNames)), stats_(names_.size()), steadyX_(scene.steadyX) {
-  t0_ = scene.steadyFrom >= 0 ? scene.steadyFrom : 0.5 * scene.dt * scene.steps;
+    : dir_(dir), names_(std::move(bodyNames)), stats_(names_.size()), steadyX_(scene.prescribed().steadyX) {
+  const PrescribedScene& ps = scene.prescribed();
+  t0_ = ps.steadyFrom >= 0 ? ps.steadyFrom : 0.5 * ps.dt * ps.steps;
   part_ = temporarySibling(fs::path(dir) / (std::string(kName) + ".part")).string();
   file_ = std::fopen(part_.c_str(), "wb");
   if (!file_) throwInput(part_, "output", kName, "cannot write file");

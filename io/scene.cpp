@@ -277,12 +277,19 @@ Trajectory readMotion(const JsonNode& n, BodySpec& body) {
 // it would otherwise ignore is either used or refused. orientation_deg turns the mesh into the
 // rig's wheel frame (axle along y, x forward); position gives the default start_x and start_z;
 // the wheel's radius and width default to the generated wheel mesh's.
-void readRigWheel(const JsonNode& b, SceneSpec& s) {
+// What the wheel's body entry tells the rig reader: a generated wheel's radius and width [m]
+// (0: another mesh) and whether a position was given.
+struct RigWheelFacts {
+  double meshRadius = 0.0, meshWidth = 0.0;
+  bool positionGiven = false;
+};
+
+RigWheelFacts readRigWheel(const JsonNode& b, BodySpec& wheel) {
+  RigWheelFacts facts;
   for (const char* driven : {"velocity", "angular_velocity", "motion"})
     if (b.has(driven))
       throwInput(b.file, b.field(driven), "", "a wheel rig drives its wheel (rig.speed, rig.slip or rig.slips): remove it");
-  BodySpec& wheel = s.bodies[0];
-  s.rigPositionGiven = b.has("position");
+  facts.positionGiven = b.has("position");
   if (wheel.pose.position.y() != 0.0)
     throwInput(b.file, b.field("position") + "[1]", formatValue(wheel.pose.position.y()),
                "the rig's axle is at y = 0 (a carriage's wheels are placed with rig.wheels)");
@@ -293,11 +300,12 @@ void readRigWheel(const JsonNode& b, SceneSpec& s) {
   wheel.path = Trajectory::constant(wheel.pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   const JsonNode mesh = b.child("mesh");
   const std::string type = mesh.j.value("type", "");
-  s.rigMeshRadius = type == "wheel" || type == "grouser_wheel" ? mesh.j.value("radius", 0.0) : 0.0;
-  s.rigMeshWidth = type == "wheel" || type == "grouser_wheel" ? mesh.j.value("width", 0.0) : 0.0;
+  facts.meshRadius = type == "wheel" || type == "grouser_wheel" ? mesh.j.value("radius", 0.0) : 0.0;
+  facts.meshWidth = type == "wheel" || type == "grouser_wheel" ? mesh.j.value("width", 0.0) : 0.0;
+  return facts;
 }
 
-void readRig(const JsonNode& n, SceneSpec& s) {
+void readRig(const JsonNode& n, const RigWheelFacts& facts, WheelRigScene& s) {
   RigSpec& r = s.rig;
   r.mass = n.positive("mass");
   if (n.has("gravity") && n.j.at("gravity").is_string()) {
@@ -307,15 +315,15 @@ void readRig(const JsonNode& n, SceneSpec& s) {
     r.gravity = n.positive("gravity", 9.81);
   }
   // A generated wheel states its radius and width once, in its mesh; another mesh needs them here.
-  r.radius = s.rigMeshRadius > 0 && !n.has("radius") ? s.rigMeshRadius : n.positive("radius");
-  s.wheelWidth = s.rigMeshWidth > 0 && !n.has("width") ? s.rigMeshWidth : n.positive("width");
+  r.radius = facts.meshRadius > 0 && !n.has("radius") ? facts.meshRadius : n.positive("radius");
+  s.wheelWidth = facts.meshWidth > 0 && !n.has("width") ? facts.meshWidth : n.positive("width");
   r.width = s.wheelWidth;
   r.speed = n.positive("speed");
   r.rampTime = n.positive("ramp_time", r.rampTime);
   r.zeta = n.number("zeta", r.zeta);
   if (r.zeta < 0) throwInput(n.file, n.field("zeta"), formatValue(r.zeta), "damping ratio must be >= 0");
-  r.startX = n.number("start_x", s.bodies[0].pose.position.x());
-  r.startZ = n.number("start_z", s.rigPositionGiven ? s.bodies[0].pose.position.z() : r.radius);
+  r.startX = n.number("start_x", s.wheel.pose.position.x());
+  r.startZ = n.number("start_z", facts.positionGiven ? s.wheel.pose.position.z() : r.radius);
   if (n.has("wheels")) {  // a multi-wheel carriage (tethered rover): axle (x, y) offsets [m]
     const nlohmann::json& list = n.j.at("wheels");
     if (!list.is_array() || list.empty())
@@ -341,10 +349,10 @@ void readRig(const JsonNode& n, SceneSpec& s) {
   for (std::size_t i = 0; i < s.slips.size(); ++i)
     if (!(s.slips[i] >= -1.0 && s.slips[i] < 1.0))
       throwInput(n.file, n.field("slips") + "[" + std::to_string(i) + "]", formatValue(s.slips[i]), "slip must be in [-1, 1)");
-  s.rigSteadyFrom = n.number("steady_from", 0.75 * s.dt * s.steps);
+  s.steadyFrom = n.number("steady_from", 0.75 * s.dt * s.steps);
   const double end = s.dt * s.steps;  // [s]
-  if (!(s.rigSteadyFrom >= 0.0 && s.rigSteadyFrom < end - 0.5 * s.dt))
-    throwInput(n.file, n.field("steady_from"), formatValue(s.rigSteadyFrom),
+  if (!(s.steadyFrom >= 0.0 && s.steadyFrom < end - 0.5 * s.dt))
+    throwInput(n.file, n.field("steady_from"), formatValue(s.steadyFrom),
                "the steady window must start in [0, " + formatValue(end) + ") s, before the run ends (no step to average)");
 }
 
@@ -394,7 +402,9 @@ SceneSpec readScene(const std::string& path, bool force) {
   s.file = path;
   s.name = root.string("name", fs::path(path).stem().string());
   const std::string scenario = root.choice("scenario", {"bevameter", "press", "wheel_rig"}, "");
-  s.scenario = scenario == "bevameter" ? Scenario::Bevameter : scenario == "press" ? Scenario::Prescribed : Scenario::WheelRig;
+  const Scenario kind = scenario == "bevameter" ? Scenario::Bevameter
+                        : scenario == "press"   ? Scenario::Prescribed
+                                                : Scenario::WheelRig;
 
   if (!root.has("soil")) throwInput(path, "soil", "", "required soil (a file path or an object) is missing");
   if (j.at("soil").is_string()) {
@@ -406,35 +416,40 @@ SceneSpec readScene(const std::string& path, bool force) {
   s.model.soil = s.soil.soil;
   s.model.options = root.has("options") ? readOptions(root.child("options")) : ModelOptions{};
 
-  if (s.scenario == Scenario::Bevameter) {
-    readBevameter(root.child("bevameter"), s.bevameter);
+  if (kind == Scenario::Bevameter) {
+    BevameterScene bev;
+    readBevameter(root.child("bevameter"), bev.spec);
+    s.run = std::move(bev);
     log.refuseUnknown(j, path);
     return s;
   }
   readTerrain(root.child("terrain"), s.model);
-  s.dt = root.positive("dt");
+  // What press and wheel_rig scenes share (read as a press scene; a rig takes its one body).
+  PrescribedScene ps;
+  int seriesEvery = 1;
+  ps.dt = root.positive("dt");
   if (root.has("duration")) {
     const double T = root.positive("duration");
-    if (T / s.dt > 1e8) throwInput(path, "duration", formatValue(T), "more than 1e8 steps");
-    s.steps = std::max(1, int(std::lround(T / s.dt)));
+    if (T / ps.dt > 1e8) throwInput(path, "duration", formatValue(T), "more than 1e8 steps");
+    ps.steps = std::max(1, int(std::lround(T / ps.dt)));
   } else {
-    s.steps = root.integer("steps", 1, 100000000);
+    ps.steps = root.integer("steps", 1, 100000000);
   }
   if (root.has("outputs")) {
     const JsonNode o = root.child("outputs");
-    if (o.has("snapshots")) s.snapshotTimes = o.numbers("snapshots", 0, 1000);
+    if (o.has("snapshots")) ps.snapshotTimes = o.numbers("snapshots", 0, 1000);
     s.vdb = o.boolean("vdb", true);
     s.png = o.boolean("png", true);
     s.levelSet = o.boolean("level_set", false);
-    s.seriesEvery = o.integer("series_every", 1, 1, 1 << 30);
-    s.steadyFrom = o.number("steady_from", -1.0);
-    if (o.has("steady_from") && !(s.steadyFrom >= 0.0 && s.steadyFrom < s.dt * s.steps - 0.5 * s.dt))
-      throwInput(path, o.field("steady_from"), formatValue(s.steadyFrom),
-                 "the steady window must start in [0, " + formatValue(s.dt * s.steps) + ") s, before the run ends");
+    seriesEvery = o.integer("series_every", 1, 1, 1 << 30);
+    ps.steadyFrom = o.number("steady_from", -1.0);
+    if (o.has("steady_from") && !(ps.steadyFrom >= 0.0 && ps.steadyFrom < ps.dt * ps.steps - 0.5 * ps.dt))
+      throwInput(path, o.field("steady_from"), formatValue(ps.steadyFrom),
+                 "the steady window must start in [0, " + formatValue(ps.dt * ps.steps) + ") s, before the run ends");
     if (o.has("steady_x")) {
-      s.steadyX = o.numbers("steady_x", 2, 2);
-      if (!(s.steadyX[1] > s.steadyX[0]))
-        throwInput(path, o.field("steady_x"), formatValue(s.steadyX[1]), "needs x_b > x_a");
+      ps.steadyX = o.numbers("steady_x", 2, 2);
+      if (!(ps.steadyX[1] > ps.steadyX[0]))
+        throwInput(path, o.field("steady_x"), formatValue(ps.steadyX[1]), "needs x_b > x_a");
     }
   }
   if (!root.has("bodies") || !j.at("bodies").is_array() || j.at("bodies").empty())
@@ -464,12 +479,20 @@ SceneSpec readScene(const std::string& path, bool force) {
     body.mu = b.number("mu", std::tan(s.model.soil.phi));
     if (body.mu < 0) throwInput(path, b.field("mu"), formatValue(body.mu), "friction coefficient must be >= 0");
     body.vEps = b.positive("v_eps", 0.005);
-    s.bodies.push_back(std::move(body));
+    ps.bodies.push_back(std::move(body));
   }
-  if (s.scenario == Scenario::WheelRig) {
-    if (s.bodies.size() != 1) throwInput(path, "bodies", std::to_string(s.bodies.size()), "a wheel rig carries exactly one body");
-    readRigWheel(list.element(0), s);
-    readRig(root.child("rig"), s);
+  if (kind == Scenario::WheelRig) {
+    if (ps.bodies.size() != 1) throwInput(path, "bodies", std::to_string(ps.bodies.size()), "a wheel rig carries exactly one body");
+    WheelRigScene rig;
+    rig.wheel = std::move(ps.bodies[0]);
+    rig.dt = ps.dt;
+    rig.steps = ps.steps;
+    rig.seriesEvery = seriesEvery;
+    const RigWheelFacts facts = readRigWheel(list.element(0), rig.wheel);
+    readRig(root.child("rig"), facts, rig);
+    s.run = std::move(rig);
+  } else {
+    s.run = std::move(ps);
   }
   log.refuseUnknown(j, path);
   return s;

@@ -2,6 +2,7 @@
 // Scene files (datasets/scenes/*.json): which scenario runs, on which soil and terrain, with
 // which bodies, and which parts of the model are switched on. docs/scenes.md has the schema.
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "scenarios/bevameter.hpp"
@@ -13,7 +14,7 @@
 
 namespace scm::io {
 
-enum class Scenario { Bevameter, Prescribed, WheelRig };
+enum class Scenario { Bevameter, Prescribed, WheelRig };  // SceneSpec::run's alternatives, in order
 
 struct BodySpec {
   std::string name;
@@ -25,31 +26,48 @@ struct BodySpec {
   double vEps = 0.005; // [m/s]
 };
 
+// bevameter: the probes, grids and methods of the verification (no terrain, no bodies).
+struct BevameterScene {
+  BevameterSpec spec;
+};
+
+// press: bodies following prescribed motions over the terrain.
+struct PrescribedScene {
+  std::vector<BodySpec> bodies;
+  double dt = 0.01;  // [s]
+  int steps = 0;
+  std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
+  double steadyFrom = -1.0;           // [s] start of the steady window for means (default: half the run)
+  std::vector<double> steadyX;        // [x_a, x_b] [m]: the steady window is where each body is in this stretch
+};
+
+// wheel_rig: one wheel (or a carriage of them) on the rig, one run per slip.
+struct WheelRigScene {
+  BodySpec wheel;    // its mesh turned into the rig's frame (axle along y)
+  double dt = 0.01;  // [s]
+  int steps = 0;
+  RigSpec rig;
+  std::vector<double> slips;  // one rig run per slip
+  double steadyFrom = 0.0;    // [s] start of the steady window
+  double wheelWidth = 0.0;    // [m] for the Bekker reference in the summary
+  int seriesEvery = 1;        // rig_series.csv: every n-th step
+};
+
 struct SceneSpec {
   std::string file, name;
-  Scenario scenario = Scenario::Prescribed;
   SoilRecord soil;
   std::string soilFile;  // empty when the soil is inline
-  Model model;           // soil, grid, base surface and options
-  BevameterSpec bevameter;
-  std::vector<BodySpec> bodies;
-  double dt = 0.01;      // [s]
-  int steps = 0;
-  // Single-wheel rig (scenario wheel_rig): the wheel is bodies[0].
-  RigSpec rig;
-  std::vector<double> slips;   // one rig run per slip
-  double rigSteadyFrom = 0.0;  // [s] start of the steady window
-  double wheelWidth = 0.0;     // [m] for the Bekker reference in the summary
-  double rigMeshRadius = 0.0, rigMeshWidth = 0.0;  // [m] of a generated wheel mesh (0: another mesh)
-  bool rigPositionGiven = false;  // the wheel's position gives start_x and start_z
-  // Outputs of a press scene.
-  std::vector<double> snapshotTimes;  // [s] terrain snapshots (VDB, PNG) besides the final one
-  bool vdb = true, png = true, levelSet = false;
-  int seriesEvery = 1;       // rig_series.csv: every n-th step
-  double steadyFrom = -1.0;  // [s] start of the steady window for means (default: half the run)
-  std::vector<double> steadyX;  // [x_a, x_b] [m]: the steady window is where each body is in this stretch
+  Model model;           // soil, grid, base surface and options (bodies: added by the run)
+  // One of the three, in the order of Scenario.
+  std::variant<BevameterScene, PrescribedScene, WheelRigScene> run;
+  bool vdb = true, png = true, levelSet = false;  // terrain outputs
   // Valid but doubtful settings, one line each naming the file, the field and the value.
   std::vector<std::string> warnings;
+
+  Scenario scenario() const { return Scenario(run.index()); }
+  const BevameterScene& bevameter() const { return std::get<BevameterScene>(run); }
+  const PrescribedScene& prescribed() const { return std::get<PrescribedScene>(run); }
+  const WheelRigScene& wheelRig() const { return std::get<WheelRigScene>(run); }
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.

@@ -55,17 +55,17 @@ TEST(RigScene, TheWheelsPoseIsUsedOrRefusedNeverIgnored) {
     "rig": {"mass": 10, "speed": 0.1, "slip": 0.2},
     "bodies": [{"name": "wheel", "mesh": {"type": "wheel", "radius": 0.15, "width": 0.1}, "position": [-0.1, 0, 0.16]}]})";
   const scm::io::SceneSpec plain = scm::io::readScene(writeFile(t.file("plain.json"), rig));
-  EXPECT_DOUBLE_EQ(plain.rig.radius, 0.15);  // from the mesh
-  EXPECT_DOUBLE_EQ(plain.wheelWidth, 0.1);
-  EXPECT_DOUBLE_EQ(plain.rig.startX, -0.1);
-  EXPECT_DOUBLE_EQ(plain.rig.startZ, 0.16);  // from the position
+  EXPECT_DOUBLE_EQ(plain.wheelRig().rig.radius, 0.15);  // from the mesh
+  EXPECT_DOUBLE_EQ(plain.wheelRig().wheelWidth, 0.1);
+  EXPECT_DOUBLE_EQ(plain.wheelRig().rig.startX, -0.1);
+  EXPECT_DOUBLE_EQ(plain.wheelRig().rig.startZ, 0.16);  // from the position
   // Yawed 90 degrees, the axle runs along x: the mesh is turned, so its extent along x is the width.
   const scm::io::SceneSpec yawed = scm::io::readScene(
       writeFile(t.file("yawed.json"), replaced(rig, R"("position": [-0.1, 0, 0.16])",
                                                R"("position": [-0.1, 0, 0.16], "orientation_deg": [0, 0, 90])")));
-  EXPECT_NEAR(plain.bodies[0].mesh.upper().y() - plain.bodies[0].mesh.lower().y(), 0.1, 1e-9);
-  EXPECT_NEAR(yawed.bodies[0].mesh.upper().x() - yawed.bodies[0].mesh.lower().x(), 0.1, 1e-9);
-  EXPECT_NEAR(yawed.bodies[0].mesh.upper().y() - yawed.bodies[0].mesh.lower().y(), 0.3, 1e-3);
+  EXPECT_NEAR(plain.wheelRig().wheel.mesh.upper().y() - plain.wheelRig().wheel.mesh.lower().y(), 0.1, 1e-9);
+  EXPECT_NEAR(yawed.wheelRig().wheel.mesh.upper().x() - yawed.wheelRig().wheel.mesh.lower().x(), 0.1, 1e-9);
+  EXPECT_NEAR(yawed.wheelRig().wheel.mesh.upper().y() - yawed.wheelRig().wheel.mesh.lower().y(), 0.3, 1e-3);
   const struct {
     const char* add;
     const char* field;
