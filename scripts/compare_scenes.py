@@ -5,7 +5,7 @@ A before/after check for changes that must not change any number (a restructurin
 summaries must agree field for field, apart from what measures the run rather than the model
 (timing, wall time, memory). Usage:
 
-    python3 scripts/compare_scenes.py OLD_SCM NEW_SCM --out DIR [--threads N] [--skip NAME ...]
+    python3 scripts/compare_scenes.py OLD_SCM NEW_SCM --out DIR [--threads N] [--skip NAME ...] [--reuse-old]
 
 Writes DIR/compare.json (per scene: fields compared, fields that differ, the largest relative
 difference) and DIR/compare.md (the same as a table); exit status 1 if any scene differs or fails.
@@ -52,13 +52,19 @@ def main():
     ap.add_argument("--out", required=True, type=pathlib.Path)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--skip", nargs="*", default=[], help="scene names (without .json) left out")
+    ap.add_argument("--reuse-old", action="store_true",
+                    help="take OLD's summaries from DIR/old/SCENE/ where an earlier comparison left them")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     scenes = sorted(p for p in (ROOT / "datasets" / "scenes").glob("*.json") if p.stem not in args.skip)
     rows, bad = [], 0
     for i, scene in enumerate(scenes):
         print(f"[{i + 1}/{len(scenes)}] {scene.stem}", file=sys.stderr, flush=True)
-        a, ta, ea = run(args.old, scene, args.out / "old" / scene.stem, args.threads)
+        kept = args.out / "old" / scene.stem / "summary.json"
+        if args.reuse_old and kept.exists():
+            a, ta, ea = json.loads(kept.read_text()), 0.0, []
+        else:
+            a, ta, ea = run(args.old, scene, args.out / "old" / scene.stem, args.threads)
         b, tb, eb = run(args.new, scene, args.out / "new" / scene.stem, args.threads)
         row = {"scene": scene.stem, "old_seconds": round(ta, 1), "new_seconds": round(tb, 1)}
         if a is None or b is None:
