@@ -5,7 +5,8 @@ A before/after check for changes that must not change any number (a restructurin
 summaries must agree field for field, apart from what measures the run rather than the model
 (timing, wall time, memory). Usage:
 
-    python3 scripts/compare_scenes.py OLD_SCM NEW_SCM --out DIR [--threads N] [--skip NAME ...] [--reuse-old]
+    python3 scripts/compare_scenes.py OLD_SCM NEW_SCM --out DIR [--threads N] [--skip NAME ...]
+        [--old-scenes OLD_CHECKOUT/datasets/scenes] [--reuse-old]
 
 Writes DIR/compare.json (per scene: fields compared, fields that differ, the largest relative
 difference) and DIR/compare.md (the same as a table); exit status 1 if any scene differs or fails.
@@ -19,8 +20,9 @@ import sys
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-# Keys that measure the run (its speed, memory, where it ran), not the model: left out.
-IGNORED = {"timing", "wall_seconds", "memory", "peak_rss_bytes", "threads", "scm_version", "command"}
+# Keys that measure the run (its speed, memory, where it ran) or name the scene file, not the
+# model: left out.
+IGNORED = {"scene", "timing", "wall_seconds", "memory", "peak_rss_bytes", "threads", "scm_version", "command"}
 
 
 def flatten(value, prefix, out):
@@ -52,6 +54,9 @@ def main():
     ap.add_argument("--out", required=True, type=pathlib.Path)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--skip", nargs="*", default=[], help="scene names (without .json) left out")
+    ap.add_argument("--old-scenes", type=pathlib.Path,
+                    help="the old binary reads each scene from this folder (a checkout of the old commit's "
+                         "datasets/scenes) where the scene files changed with it")
     ap.add_argument("--reuse-old", action="store_true",
                     help="take OLD's summaries from DIR/old/SCENE/ where an earlier comparison left them")
     args = ap.parse_args()
@@ -64,7 +69,8 @@ def main():
         if args.reuse_old and kept.exists():
             a, ta, ea = json.loads(kept.read_text()), 0.0, []
         else:
-            a, ta, ea = run(args.old, scene, args.out / "old" / scene.stem, args.threads)
+            old_scene = args.old_scenes / scene.name if args.old_scenes else scene
+            a, ta, ea = run(args.old, old_scene, args.out / "old" / scene.stem, args.threads)
         b, tb, eb = run(args.new, scene, args.out / "new" / scene.stem, args.threads)
         row = {"scene": scene.stem, "old_seconds": round(ta, 1), "new_seconds": round(tb, 1)}
         if a is None or b is None:
