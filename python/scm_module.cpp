@@ -109,10 +109,10 @@ GDAL reads as the base surface. Per step: set_pose, set_twist, step(dt), then wr
           [](scm::Simulation& s, int body, const Eigen::Vector3d& position, const Eigen::Vector4d& wxyz) {
             s.setPose(body, position, Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]));
           },
-          py::arg("body"), py::arg("position"), py::arg("quaternion") = Eigen::Vector4d(1, 0, 0, 0),
+          py::arg("body"), py::arg("position"), py::arg("quaternion") = std::array<double, 4>{1, 0, 0, 0},  // a list: no numpy at import
           "position [m]; quaternion (w, x, y, z), body to world.")
       .def("set_twist", &scm::Simulation::setTwist, py::arg("body"), py::arg("linear"),
-           py::arg("angular") = Eigen::Vector3d::Zero().eval(), "linear [m/s] of the reference point, angular [rad/s].")
+           py::arg("angular") = std::array<double, 3>{0, 0, 0}, "linear [m/s] of the reference point, angular [rad/s].")
       .def("step", &scm::Simulation::step, py::arg("dt"), py::call_guard<py::gil_scoped_release>(), "One step of dt [s].")
       .def(
           "wrench",

@@ -113,3 +113,15 @@ def test_the_geotiff_scene_climbs_its_ridge(tmp_path):
     sinkage_change = float(b["sinkage_m"]) - float(a["sinkage_m"])  # sinkage is below the local base
     assert rise == pytest.approx(expected - sinkage_change, abs=2e-3)
     assert expected > 0.04
+
+
+def test_import_and_run_scene_need_no_numpy(tmp_path):
+    """A Python without numpy (a pyenv python3 first on PATH) imports scm and runs a scene; only
+    scm.Simulation's arrays need numpy. numpy is made unimportable in a fresh interpreter."""
+    scene = short_wheel(tmp_path, duration=0.2)
+    code = ("import sys; sys.modules['numpy'] = None; import scm; "
+            f"s = scm.run_scene({str(scene)!r}, {str(tmp_path / 'out')!r}); print(s['scenario'])")
+    r = subprocess.run([os.sys.executable, "-c", code], capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(scm.__file__))))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "wheel_rig"
