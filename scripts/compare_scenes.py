@@ -14,6 +14,7 @@ difference) and DIR/compare.md (the same as a table); exit status 1 if any scene
 import argparse
 import json
 import math
+import os
 import pathlib
 import subprocess
 import sys
@@ -59,6 +60,8 @@ def main():
                          "datasets/scenes) where the scene files changed with it")
     ap.add_argument("--reuse-old", action="store_true",
                     help="take OLD's summaries from DIR/old/SCENE/ where an earlier comparison left them")
+    ap.add_argument("--reuse-new", action="store_true",
+                    help="the same for NEW's (DIR/new/SCENE/): compare again without running")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     scenes = sorted(p for p in (ROOT / "datasets" / "scenes").glob("*.json") if p.stem not in args.skip)
@@ -71,7 +74,11 @@ def main():
         else:
             old_scene = args.old_scenes / scene.name if args.old_scenes else scene
             a, ta, ea = run(args.old, old_scene, args.out / "old" / scene.stem, args.threads)
-        b, tb, eb = run(args.new, scene, args.out / "new" / scene.stem, args.threads)
+        kept_new = args.out / "new" / scene.stem / "summary.json"
+        if args.reuse_new and kept_new.exists():
+            b, tb, eb = json.loads(kept_new.read_text()), 0.0, []
+        else:
+            b, tb, eb = run(args.new, scene, args.out / "new" / scene.stem, args.threads)
         row = {"scene": scene.stem, "old_seconds": round(ta, 1), "new_seconds": round(tb, 1)}
         if a is None or b is None:
             row.update(status="failed", error=(ea or eb)[0] if (ea or eb) else "")
@@ -85,6 +92,10 @@ def main():
         for k in sorted(set(fa) | set(fb)):
             va, vb = fa.get(k), fb.get(k)
             if va == vb:
+                continue
+            # An absolute path (the soil file) names the checkout it was read from: compare file names.
+            if isinstance(va, str) and isinstance(vb, str) and os.path.isabs(va) and os.path.isabs(vb) \
+                    and os.path.basename(va) == os.path.basename(vb):
                 continue
             if isinstance(va, (int, float)) and isinstance(vb, (int, float)) and not isinstance(va, bool):
                 scale = max(abs(va), abs(vb))
