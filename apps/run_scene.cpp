@@ -94,16 +94,8 @@ struct SceneRun {
 
 // bevameter: the probes' force curves and the identified soil parameters.
 void runBevameterScene(SceneRun& run) {
-  scm::io::SceneSpec& scene = run.scene;
-  const std::string& out = run.out;
-  const std::string& scenePath = run.scenePath;
-  std::FILE* const report = run.opt.report;
-  const RunOptions& opt = run.opt;
-  const bool plot = opt.plot;
-  scm::RunTiming& timing = run.timing;
-  nlohmann::json& summary = run.summary;
-  std::uint64_t& runPeak = run.runPeak;
-  (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  auto& [scenePath, out, scene, opt, timing, summary, runPeak] = run;
+  std::FILE* const report = opt.report;
   Progress bar("bevameter", opt.progress);
   const scm::BevameterResult r =
       scm::runBevameter(scene.model.soil, scene.model.options, scene.bevameter().spec, std::ref(bar));
@@ -117,7 +109,7 @@ void runBevameterScene(SceneRun& run) {
     const scm::StageClock clock(timing.stages.output);
     summary = scm::io::writeBevameterOutputs(out, scene, r);
   }
-  if (plot) {
+  if (opt.plot) {
     summary["files"]["plot"] = "bevameter.png";
     summary["plot"] = drawPlot("plot_bevameter.py", out);
   }
@@ -134,16 +126,8 @@ void runBevameterScene(SceneRun& run) {
 
 // wheel_rig: one rig run per slip (in parallel), the sweep's table, series and terrains.
 void runRigScene(SceneRun& run) {
-  scm::io::SceneSpec& scene = run.scene;
-  const std::string& out = run.out;
-  const std::string& scenePath = run.scenePath;
-  std::FILE* const report = run.opt.report;
-  const RunOptions& opt = run.opt;
-  const bool plot = opt.plot;
-  scm::RunTiming& timing = run.timing;
-  nlohmann::json& summary = run.summary;
-  std::uint64_t& runPeak = run.runPeak;
-  (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  auto& [scenePath, out, scene, opt, timing, summary, runPeak] = run;
+  std::FILE* const report = opt.report;
   const scm::io::WheelRigScene& rs = scene.wheelRig();
   Progress bar("slip sweep", opt.progress);
   scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps};
@@ -244,7 +228,7 @@ void runRigScene(SceneRun& run) {
       "with the run's b* %.4f m\n",
       perWheel, 1e3 * summary["bekker_exact"].get<double>(), rs.wheelWidth,
       1e3 * summary["bekker_exact_bstar"].get<double>(), bstar);
-  if (plot && sweep.size() > 1) {
+  if (opt.plot && sweep.size() > 1) {
     summary["files"]["plot"] = "sweep.png";
     summary["plot"] = drawPlot("plot_slip_sweep.py", out);
   }
@@ -252,16 +236,8 @@ void runRigScene(SceneRun& run) {
 
 // press: the bodies follow their prescribed motions; series streamed, terrain snapshots.
 void runPrescribedScene(SceneRun& run) {
-  scm::io::SceneSpec& scene = run.scene;
-  const std::string& out = run.out;
-  const std::string& scenePath = run.scenePath;
-  std::FILE* const report = run.opt.report;
-  const RunOptions& opt = run.opt;
-  const bool plot = opt.plot;
-  scm::RunTiming& timing = run.timing;
-  nlohmann::json& summary = run.summary;
-  std::uint64_t& runPeak = run.runPeak;
-  (void)scenePath, (void)plot, (void)timing, (void)runPeak;
+  auto& [scenePath, out, scene, opt, timing, summary, runPeak] = run;
+  std::FILE* const report = opt.report;
   const scm::io::PrescribedScene& ps = scene.prescribed();
   scm::World world;
   std::vector<scm::Trajectory> paths;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/bevameter.hpp"  // methodName
 #include "tests/test_models.hpp"
 #include "engine/body_state.hpp"
 #include "engine/mesh_generators.hpp"
@@ -77,15 +78,6 @@ Measured pressProbe(kernels::FootprintMethod method, double d, double cx, double
 
 double areaError(const Measured& r) { return (r.area - kPi * kRadius * kRadius) / (kPi * kRadius * kRadius); }
 double bstarError(const Measured& r) { return (r.bstar - kRadius) / kRadius; }
-
-const char* methodName(kernels::FootprintMethod m) {
-  switch (m) {
-    case kernels::FootprintMethod::Columns: return "columns";
-    case kernels::FootprintMethod::Rays: return "rays";
-    case kernels::FootprintMethod::Subcell: return "subcell";
-  }
-  return "?";
-}
 
 std::string key(const char* method, const char* what, double d, int offset = -1) {
   std::ostringstream s;
