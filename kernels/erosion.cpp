@@ -240,9 +240,15 @@ void ErosionTiles::sweepT(std::size_t t, int colour, bool send, const Limits& li
             continue;
           }
         }
-        const double share = 0.5 * (double(maxDz) - lim.limit) / double(sum);  // eq (12): half the excess moves
+        const double excess = 0.5 * (double(maxDz) - lim.limit);  // eq (12): half the excess moves
         std::int64_t o[4], sent = 0;
-        for (int q = 0; q < 4; ++q) sent += o[q] = std::int64_t(share * double(below[q]));  // eq (13), rounded down
+        if (sum == maxDz) {  // one neighbour below the limit (the common case): it takes it all, no division
+          sent = std::int64_t(excess);
+          for (int q = 0; q < 4; ++q) o[q] = below[q] ? sent : 0;
+        } else {
+          const double share = excess / double(sum);
+          for (int q = 0; q < 4; ++q) sent += o[q] = std::int64_t(share * double(below[q]));  // eq (13), rounded down
+        }
         if (sent == 0) {  // an excess too small to move one unit
           flags |= 64;
           continue;

@@ -95,6 +95,11 @@ struct TraceScratch::Impl {
   std::vector<double> split;
   std::vector<std::uint32_t> partial;  // cells for a centroid ray
   std::vector<V2> centroid;
+  // Triangles posed this call, by id: a triangle is looked at again and again (by the seed,
+  // each fold test from either side, each cell its chord crosses), posed once.
+  std::vector<Posed> posed;
+  std::vector<std::uint32_t> posedStamp;
+  std::uint32_t stamp = 0;
 };
 
 TraceScratch::TraceScratch() : impl(std::make_unique<Impl>()) {}
@@ -109,6 +114,8 @@ class Tracer {
   Tracer(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f, TraceScratch::Impl& s)
       : rc_(rc), frame_(frame), mesh_(mesh), f_(f), w_(f.win), s_(s), R_(frame.rotation.R) {
     d_ = w_.d;
+    invD_ = 1.0 / d_;
+    invD2_ = invD_ * invD_;
     tol_ = 1e-7 * d_;
     maxSteps_ = 64 + 16 * std::int64_t(w_.size());
   }
@@ -124,12 +131,16 @@ class Tracer {
   TraceScratch::Impl& s_;
   Eigen::Matrix3d R_;
   double d_, tol_;
+  double invD_, invD2_;  // 1 / d, 1 / d^2: the hot paths multiply (cells are still found by dividing, exactly)
   std::int64_t steps_ = 0, maxSteps_;
   TraceReport report_;
 
-  Posed pose(std::int32_t t) const {
-    Posed P;
+  const Posed& pose(std::int32_t t) const {
+    Posed& P = s_.posed[std::size_t(t)];
+    if (s_.posedStamp[std::size_t(t)] == s_.stamp) return P;
+    s_.posedStamp[std::size_t(t)] = s_.stamp;
     P.id = t;
+    P.gx = P.gy = 0.0;
     const auto& tri = mesh_.triangles[std::size_t(t)];
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d v = frame_.position + R_ * mesh_.vertices[tri[std::size_t(k)]];
@@ -161,7 +172,7 @@ class Tracer {
 
   // Soil height, bilinear in primal cell (ci, cj) [m].
   double soil(int ci, int cj, const V2& q) const {
-    const double u = q.x() / d_ - ci, v = q.y() / d_ - cj;
+    const double u = q.x() * invD_ - ci, v = q.y() * invD_ - cj;
     const std::size_t n00 = w_.index(ci, cj);
     const double h00 = f_.h[n00], h10 = f_.h[n00 + 1];
     const double h01 = f_.h[n00 + std::size_t(w_.nx)], h11 = f_.h[n00 + std::size_t(w_.nx) + 1];
@@ -217,7 +228,7 @@ class Tracer {
     clip(a, b, 1, lo[1], true, kBottom);
     clip(b, a, 1, hi[1], false, kTop);
     for (int k = 0; k < a.n; ++k) a.f[k] = T.zAt(a.q[k]) - soil(ci, cj, a.q[k]);
-    a.bend = twistAt(ci, cj) / (d_ * d_);
+    a.bend = twistAt(ci, cj) * invD2_;
     return a;
   }
 
@@ -397,16 +408,16 @@ void Tracer::refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, in
   const std::size_t n00 = w_.index(ci, cj);
   const double twist = f_.h[n00] - f_.h[n00 + 1] - f_.h[n00 + std::size_t(w_.nx)] + f_.h[n00 + std::size_t(w_.nx) + 1];
   const V2 chord = b - a;
-  const double len = chord.norm();
   // The bilinear's departure from a plane along the chord is twist dx dy / (4 d^2) at most.
   if (depth >= 3 || !(std::abs(twist * chord.x() * chord.y()) > 4e-6 * d_ * d_ * d_)) return;
-  const V2 M = 0.5 * (a + b), nrm(-chord.y() / len, chord.x() / len);
+  const double len = chord.norm(), invLen = 1.0 / len;
+  const V2 M = 0.5 * (a + b), nrm(-chord.y() * invLen, chord.x() * invLen);
   // f(s) = f(M) + f1 s + f2 s^2 along M + s nrm.
   const double f0 = T.zAt(M) - soil(ci, cj, M);
-  const double uM = M.x() / d_ - ci, vM = M.y() / d_ - cj;
+  const double uM = M.x() * invD_ - ci, vM = M.y() * invD_ - cj;
   const double h10 = f_.h[n00 + 1] - f_.h[n00], h01 = f_.h[n00 + std::size_t(w_.nx)] - f_.h[n00];
-  const double dh = (h10 * nrm.x() + h01 * nrm.y() + twist * (uM * nrm.y() + vM * nrm.x())) / d_;
-  const double f1 = T.gx * nrm.x() + T.gy * nrm.y() - dh, f2 = -twist * nrm.x() * nrm.y() / (d_ * d_);
+  const double dh = (h10 * nrm.x() + h01 * nrm.y() + twist * (uM * nrm.y() + vM * nrm.x())) * invD_;
+  const double f1 = T.gx * nrm.x() + T.gy * nrm.y() - dh, f2 = -twist * nrm.x() * nrm.y() * invD2_;
   double sRoot;
   if (std::abs(f2) * len < 1e-12 * std::abs(f1)) {
     if (f1 == 0) return;
@@ -421,9 +432,12 @@ void Tracer::refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, in
   // A sagitta below 1e-4 d changes the cell's area by ~1e-4 of it: enough.
   if (!(std::abs(sRoot) < 0.5 * len) || std::abs(sRoot) < 1e-4 * d_) return;
   const V2 C = M + sRoot * nrm;
-  refine(T, ci, cj, a, C, depth + 1);
+  // Each half's sagitta is about a quarter of this one (the curve's curvature hardly changes
+  // across a chord): below 3e-4 d here, the halves need no further point.
+  const bool deeper = std::abs(sRoot) >= 3e-4 * d_;
+  if (deeper) refine(T, ci, cj, a, C, depth + 1);
   append(C, T.id);
-  refine(T, ci, cj, C, b, depth + 1);
+  if (deeper) refine(T, ci, cj, C, b, depth + 1);
 }
 
 // Mode S: follow T's fold edge (inside on the left) from st.x until the body leaves the
@@ -461,7 +475,7 @@ Fail Tracer::stepS(State& st, const State& start, bool first, bool& closed) {
     const V2 Y = a + sEnd * dir;
     const double f0 = T.zAt(X) - soil(ci, cj, X), f1 = T.zAt(Y) - soil(ci, cj, Y);
     if (f1 >= 0) {  // the body leaves the soil on the edge: the contour turns into T
-      const double sz = f0 >= 0 ? s0 : s0 + (sEnd - s0) * zeroOnSegment(f0, f1, (sEnd - s0) * dir, twistAt(ci, cj) / (d_ * d_));
+      const double sz = f0 >= 0 ? s0 : s0 + (sEnd - s0) * zeroOnSegment(f0, f1, (sEnd - s0) * dir, twistAt(ci, cj) * invD2_);
       const V2 Z = a + sz * dir;
       checkSilhouette(runStart, Z);
       append(Z, T.id);
@@ -603,10 +617,16 @@ Fail Tracer::rasterise() {
     }
     return true;
   };
+  // A point in cell units, by division (exact for a point on a cell's side), once per point.
+  auto units = [&](const V2& P) { return V2(P.x() / d_ + 0.5, P.y() / d_ + 0.5); };
+  V2 next0 = units(s_.loop[0].x);
   for (std::size_t k = 0; k < np; ++k) {
-    const V2 P0 = s_.loop[k].x, P1 = s_.loop[(k + 1) % np].x;
-    const std::int32_t tri = s_.loop[(k + 1) % np].tri;
-    const double u0 = P0.x() / d_ + 0.5, v0 = P0.y() / d_ + 0.5, u1 = P1.x() / d_ + 0.5, v1 = P1.y() / d_ + 0.5;
+    const std::size_t k1 = k + 1 < np ? k + 1 : 0;
+    const V2 P0 = s_.loop[k].x, P1 = s_.loop[k1].x;
+    const std::int32_t tri = s_.loop[k1].tri;
+    const V2 c1 = units(P1);
+    const double u0 = next0.x(), v0 = next0.y(), u1 = c1.x(), v1 = c1.y();
+    next0 = c1;
     const double segLen = (P1 - P0).norm();
     const int i0 = int(std::floor(u0)), j0 = int(std::floor(v0));
     if (i0 == int(std::floor(u1)) && j0 == int(std::floor(v1))) {  // inside one cell: most pieces
@@ -711,6 +731,11 @@ TraceReport Tracer::run() {
     report_.ok = true;
     return report_;
   }
+  if (s_.posed.size() != mesh_.triangles.size() || ++s_.stamp == 0) {  // a new mesh, or the stamps wrapped
+    s_.posed.resize(mesh_.triangles.size());
+    s_.posedStamp.assign(mesh_.triangles.size(), 0);
+    s_.stamp = 1;
+  }
   for (auto* v : {&s_.part, &s_.cover, &s_.pmx, &s_.pmy, &s_.cmy, &s_.len}) v->assign(n, 0.0);
   s_.cellTri.assign(n, -1);
   s_.nodeNear.assign(n, 0);
@@ -780,7 +805,8 @@ TraceReport Tracer::run() {
       // Only cells at the nodes' own boundary (a node or one of its 8 neighbours inside), as
       // the sampled lattice refines: elsewhere a contour between nodes that all stand clear
       // of the body is the bilinear ramp of a rut wall reaching in under the body's edge.
-      bool candidate = f_.inside[k];
+      // (Looked for only where it matters: a cell with coverage or contour outside the footprint.)
+      bool candidate = f_.inside[k] || (a == 0.0 && s_.len[k] == 0.0);
       for (int dj = -1; dj <= 1 && !candidate; ++dj)
         for (int di = -1; di <= 1 && !candidate; ++di) {
           const int a2 = li + di, b2 = lj + dj;
