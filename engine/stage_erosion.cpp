@@ -20,10 +20,11 @@ bool contains(const kernels::Window& w, std::int64_t i, std::int64_t j) {
 // loaded and its nodes are held, so the active set (and its memory) stays near the bodies.
 class TerrainSource final : public kernels::ErosionSource {
  public:
-  // block, baseRow: this source's read buffers (one source per thread).
+  // block, baseRow, baseCache: this source's read buffers and its tiles' base heights (one
+  // source per thread).
   TerrainSource(const Model& m, const World& w, const ErosionState& e, int tile, std::vector<std::int64_t>& block,
-                std::vector<double>& baseRow)
-      : m_(m), w_(w), e_(e), tile_(tile), block_(block), baseRow_(baseRow) {
+                std::vector<double>& baseRow, BaseTileCache& baseCache)
+      : m_(m), w_(w), e_(e), tile_(tile), block_(block), baseRow_(baseRow), baseCache_(baseCache) {
     flat_ = m.base.isFlat();
     if (flat_) flatUnits_ = std::llround(m.base.height(0.0, 0.0) / HeightField::kUnit);
     block_.resize(std::size_t(tile + 2) * std::size_t(tile + 2));
@@ -54,13 +55,23 @@ class TerrainSource final : public kernels::ErosionSource {
     const int xa = std::max<std::int64_t>(open[1] ? 0 : 1, -i0), xb = int(std::min<std::int64_t>(open[0] ? S : S - 1, g.nx - i0));
     const int ya = std::max<std::int64_t>(open[3] ? 0 : 1, -j0), yb = int(std::min<std::int64_t>(open[2] ? S : S - 1, g.ny - j0));
     std::fill(held, held + std::size_t(S) * std::size_t(S), std::uint8_t(1));
-    baseRow_.resize(std::size_t(S));
+    const std::int64_t* base = nullptr;  // the block's base heights [units] (flat: flatUnits_)
+    if (!flat_)
+      base = baseCache_.get(ti, tj, S, [&](std::int64_t* units) {
+        // Every node of the block on the grid: which of them take part varies from call to call.
+        const int x0 = int(std::max<std::int64_t>(0, -i0)), x1 = int(std::min<std::int64_t>(S, g.nx - i0));
+        const int y0 = int(std::max<std::int64_t>(0, -j0)), y1 = int(std::min<std::int64_t>(S, g.ny - j0));
+        baseRow_.resize(std::size_t(S));
+        for (int y = y0; y < y1 && x1 > x0; ++y) {
+          m_.base.heightRow(g.x0, g.spacing, i0 + x0, x1 - x0, g.y(j0 + y), baseRow_.data());
+          for (int x = x0; x < x1; ++x) units[std::size_t(y) * std::size_t(S) + std::size_t(x)] = toUnits(baseRow_[std::size_t(x - x0)]);
+        }
+      });
     for (int y = ya; y < yb; ++y) {
       const std::size_t r = std::size_t(y) * std::size_t(S);
-      if (!flat_) m_.base.heightRow(g.x0, g.spacing, i0 + xa, xb - xa, g.y(j0 + y), baseRow_.data());
       for (int x = xa; x < xb; ++x) {
         held[r + std::size_t(x)] = 0;
-        h[r + std::size_t(x)] = (flat_ ? flatUnits_ : toUnits(baseRow_[std::size_t(x - xa)])) + block_[r + std::size_t(x)];
+        h[r + std::size_t(x)] = (base ? base[r + std::size_t(x)] : flatUnits_) + block_[r + std::size_t(x)];
       }
     }
     // Nodes a body holds.
@@ -83,6 +94,7 @@ class TerrainSource final : public kernels::ErosionSource {
   int tile_;
   std::vector<std::int64_t>& block_;
   std::vector<double>& baseRow_;
+  BaseTileCache& baseCache_;
   bool flat_ = true;
   std::int64_t flatUnits_ = 0;
 };
@@ -247,7 +259,7 @@ void erodeSoil(const Model& m, World& w) {
   e.groups.resize(std::max<std::size_t>(ng, 1));
   auto relaxGroup = [&](std::size_t g, const kernels::ErosionSeeds& sd) {
     ErosionState::Group& G = e.groups[g];
-    TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow);
+    TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow, G.baseCache);
     G.report = kernels::relax(G.scratch.tiles, sd, source, HeightField::kUnit, opt);
   };
   if (ng <= 1) {

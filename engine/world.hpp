@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base_tile_cache.hpp"
 #include "engine/body_state.hpp"
 #include "engine/height_field.hpp"
 #include "engine/model.hpp"
@@ -79,6 +80,7 @@ struct ErosionState {
     kernels::ErosionScratch scratch;   // its tiles and seeds
     std::vector<std::int64_t> block;   // one tile's offsets as read [units]
     std::vector<double> baseRow;       // one row of a tile's base heights [m]
+    BaseTileCache baseCache;           // base heights [units] of the tiles it loaded lately
     kernels::ErosionReport report;     // what its relaxation did this step
   };
   std::vector<Group> groups;
