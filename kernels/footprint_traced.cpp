@@ -205,7 +205,7 @@ class Tracer {
       out.n = 0;
       for (int i = 0; i < in.n; ++i) {
         const V2& S = in.q[i];
-        const V2& E = in.q[(i + 1) % in.n];
+        const V2& E = in.q[i + 1 < in.n ? i + 1 : 0];
         const bool sIn = keepAbove ? S[axis] >= bound : S[axis] <= bound;
         const bool eIn = keepAbove ? E[axis] >= bound : E[axis] <= bound;
         auto cut = [&] {
@@ -223,23 +223,36 @@ class Tracer {
         }
       }
     };
-    clip(a, b, 0, lo[0], true, kLeft);
-    clip(b, a, 0, hi[0], false, kRight);
-    clip(a, b, 1, lo[1], true, kBottom);
-    clip(b, a, 1, hi[1], false, kTop);
-    for (int k = 0; k < a.n; ++k) a.f[k] = T.zAt(a.q[k]) - soil(ci, cj, a.q[k]);
-    a.bend = twistAt(ci, cj) * invD2_;
-    return a;
+    // Clipped only against the bounds it crosses (a clip that keeps every vertex changes nothing).
+    Piece* cur = &a;
+    Piece* other = &b;
+    auto clipIfCrossed = [&](int axis, double bound, bool keepAbove, int tag) {
+      for (int i = 0; i < cur->n; ++i)
+        if (keepAbove ? !(cur->q[i][axis] >= bound) : !(cur->q[i][axis] <= bound)) {
+          clip(*cur, *other, axis, bound, keepAbove, tag);
+          std::swap(cur, other);
+          return;
+        }
+    };
+    clipIfCrossed(0, lo[0], true, kLeft);
+    clipIfCrossed(0, hi[0], false, kRight);
+    clipIfCrossed(1, lo[1], true, kBottom);
+    clipIfCrossed(1, hi[1], false, kTop);
+    Piece& P = *cur;
+    for (int k = 0; k < P.n; ++k) P.f[k] = T.zAt(P.q[k]) - soil(ci, cj, P.q[k]);
+    P.bend = twistAt(ci, cj) * invD2_;
+    return P;
   }
 
+  static int next(const Piece& P, int k) { return k + 1 < P.n ? k + 1 : 0; }  // (no integer division: a hot path)
   static V2 transition(const Piece& P, int k, double* t = nullptr) {
-    const int k1 = (k + 1) % P.n;
+    const int k1 = next(P, k);
     const double s = zeroOnSegment(P.f[k], P.f[k1], P.q[k1] - P.q[k], P.bend);
     if (t) *t = s;
     return P.q[k] + s * (P.q[k1] - P.q[k]);
   }
-  static bool isEntry(const Piece& P, int k) { return P.f[k] < 0 && P.f[(k + 1) % P.n] >= 0; }
-  static bool isExit(const Piece& P, int k) { return P.f[k] >= 0 && P.f[(k + 1) % P.n] < 0; }
+  static bool isEntry(const Piece& P, int k) { return P.f[k] < 0 && P.f[next(P, k)] >= 0; }
+  static bool isExit(const Piece& P, int k) { return P.f[k] >= 0 && P.f[next(P, k)] < 0; }
 
   void append(const V2& x, std::int32_t tri) { s_.loop.push_back({x, tri}); }
   void refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, int depth);
@@ -365,7 +378,7 @@ Fail Tracer::stepZ(State& st, const State& start, bool& closed) {
   if (entry < 0 || best > 1e3 * tol_) return Fail::Match;
   int exit = -1;
   for (int m = 1; m < P.n; ++m) {
-    const int k = ((entry - m) % P.n + P.n) % P.n;
+    const int k = entry >= m ? entry - m : entry - m + P.n;  // m < P.n
     if (isExit(P, k)) {
       exit = k;
       break;
