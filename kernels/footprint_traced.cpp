@@ -96,7 +96,7 @@ struct TraceScratch::Impl {
   std::vector<std::uint32_t> partial;  // cells for a centroid ray
   std::vector<V2> centroid;
   // Triangles posed this call, by id: a triangle is looked at again and again (by the seed,
-  // each fold test from either side, each cell its chord crosses), posed once. 116 bytes per
+  // each fold test from either side, each cell its chord crosses), posed once. 132 bytes per
   // triangle of the mesh, allocated at the first trace; a table in the order of posing (8
   // bytes per triangle plus the contour's) was 5 % slower on the rover's footprint.
   std::vector<Posed> posed;
