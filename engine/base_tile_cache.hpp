@@ -1,8 +1,9 @@
 #pragma once
 // A tile's base heights in height units, kept while erosion keeps coming back to the tile.
 // Erosion reloads the tiles it works on every step; on a DEM or rolling base, evaluating the
-// base is most of what loading a tile costs (the 100 m traverse, 1 thread: erosion 106 us
-// per step on its rolling base against 82 us on a flat one), and the base never changes. A
+// base is most of what loading a tile costs (the first 10 s of the 100 m traverse, 1 thread:
+// erosion 106 us per step on its rolling base, 82 us with terrain.base removed from the
+// scene), and the base never changes. A
 // fixed set-associative table (64 sets of 4, the least recently used of a set replaced):
 // its memory is bounded whatever the run's length, and what it holds never changes a result
 // (an entry is the pure function of its key that it replaces).

@@ -820,14 +820,17 @@ TraceReport Tracer::run() {
       // Only cells at the nodes' own boundary (a node or one of its 8 neighbours inside), as
       // the sampled lattice refines: elsewhere a contour between nodes that all stand clear
       // of the body is the bilinear ramp of a rut wall reaching in under the body's edge.
-      // (Looked for only where it matters: a cell with coverage or contour outside the footprint.)
-      bool candidate = f_.inside[k] || (a == 0.0 && s_.len[k] == 0.0);
-      for (int dj = -1; dj <= 1 && !candidate; ++dj)
-        for (int di = -1; di <= 1 && !candidate; ++di) {
-          const int a2 = li + di, b2 = lj + dj;
-          if (a2 >= 0 && b2 >= 0 && a2 < nx && b2 < ny && f_.inside[w_.index(a2, b2)]) candidate = true;
-        }
-      if (!candidate) a = 0.0, s_.len[k] = 0.0;
+      // (Looked at only where it changes something: a cell with coverage or contour whose node
+      // is outside.)
+      auto nextToInside = [&] {
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int a2 = li + di, b2 = lj + dj;
+            if (a2 >= 0 && b2 >= 0 && a2 < nx && b2 < ny && f_.inside[w_.index(a2, b2)]) return true;
+          }
+        return false;
+      };
+      if (!f_.inside[k] && (a > 0.0 || s_.len[k] != 0.0) && !nextToInside()) a = 0.0, s_.len[k] = 0.0;
       if (a < 1e-9) a = 0.0;  // a rounding sliver: no ray can find the body over it
       f_.area[k] = a * cell;
       f_.contour[k] = s_.len[k];

@@ -1,7 +1,9 @@
 // Erosion's cache of tiles' base heights (engine/base_tile_cache.hpp): each lookup gives the
-// tile's own block, whatever was evicted before; a small working set stays; and erosion over
-// a DEM base, which goes through it every step, stays exact in volume and the same on 1 and
-// 2 threads.
+// tile's own block, whatever was evicted before; a small working set stays; erosion over a
+// DEM base, which goes through it every step, stays exact in volume and the same on 1 and 2
+// threads; and a level DEM, read through the cache, erodes exactly as the flat base of that
+// height, which does not use it (a block filled short, or read at the wrong place, would
+// differ there by the whole height).
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -76,4 +78,35 @@ TEST(BaseTileCache, ErosionOverADemBaseIsExactAndTheSameOnOneAndTwoThreads) {
   EXPECT_EQ(one, two);
   EXPECT_EQ(net2, 0);
   EXPECT_GT(one.size(), 1000u);
+}
+
+TEST(BaseTileCache, ALevelDemErodesExactlyAsTheFlatBaseOfItsHeight) {
+  static constexpr double kHeight = 0.013;  // [m]
+  auto run = [](bool dem) {
+    scm::Model m = scm::testing::drySandTerrain(0.005, 241, 121, -0.6, -0.3);
+    if (dem) {
+      scm::ElevationGrid g;
+      g.nx = 45, g.ny = 25, g.x0 = -0.65, g.y0 = -0.35, g.cell = 0.03;
+      g.z.assign(std::size_t(g.nx) * std::size_t(g.ny), kHeight);
+      m.base = scm::BaseSurface::dem(g);
+    } else {
+      m.base = scm::BaseSurface::flat(kHeight);
+    }
+    scm::World w;
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 180, 1), 0.5, 0.005));
+    scm::Pose p;
+    p.position = {-0.35, 0.0, 0.15 + kHeight - 0.01};
+    w.bodies[0].setPose(p);
+    w.bodies[0].setTwist({Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 4.0, 0)});
+    std::vector<scm::Trajectory> paths{scm::Trajectory::constant(p, w.bodies[0].twist().linear, w.bodies[0].twist().angular)};
+    scm::runPrescribed(m, w, paths, 0.005, 200);
+    std::vector<std::int64_t> soil;
+    w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) { soil.insert(soil.end(), {i, j, u}); });
+    return std::make_pair(soil, w.erodedMovedTotal);
+  };
+  const auto [dem, movedDem] = run(true);
+  const auto [flat, movedFlat] = run(false);
+  EXPECT_GT(movedFlat, 0.0);  // erosion did work
+  EXPECT_EQ(movedDem, movedFlat);
+  EXPECT_EQ(dem, flat);
 }
