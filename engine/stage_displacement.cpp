@@ -4,6 +4,30 @@
 #include "engine/step.hpp"
 
 namespace scm {
+namespace {
+
+// The planned offsets and heights into the body's own scratch, as the commit will store them,
+// and the nodes that change as a short list (deposits first, then lowered nodes, each in
+// window order): the commit, which runs on one thread, reads only that list, not the window.
+void applyPlan(BodyScratch& s, bool deposit) {
+  const std::size_t n = s.field.win.size();
+  if (deposit)
+    for (std::size_t k = 0; k < n; ++k) {
+      if (s.deposit[k] == 0) continue;
+      s.units[k] += s.deposit[k];
+      s.changes.push_back({std::int32_t(k), std::int32_t(s.units[k]), s.deposit[k]});
+      s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
+    }
+  s.depositChanges = s.changes.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!s.lowered[k]) continue;
+    s.units[k] -= s.removed[k];
+    s.changes.push_back({std::int32_t(k), std::int32_t(s.units[k]), s.removed[k]});
+    s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
+  }
+}
+
+}  // namespace
 
 // Spec §6: every node whose centre is under the body and below the soil is lowered to the
 // body; with deposition on, the removed soil goes to the border nodes, eqs (8)-(11). A
@@ -16,6 +40,8 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
   BodyContact& out = w.contacts[b];
   s.removedTotal = 0;
   s.depositGiven = false;
+  s.changes.clear();
+  s.depositChanges = 0;
   if (!m.options.deformation.enabled) return;
   const kernels::Window& win = s.field.win;
   const std::size_t n = win.size();
@@ -63,31 +89,26 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
     }
     out.depositedVolume = double(given) * HeightField::kUnit * cell;
   }
+  applyPlan(w.scratch[b], opt.deposition && s.depositGiven);
 }
 
 // Writes what planDisplacement decided into the terrain (and the rut ledger), in body order.
 void commitDisplacement(const Model& m, World& w, std::size_t b) {
-  BodyScratch& s = w.scratch[b];
+  const BodyScratch& s = w.scratch[b];
   const BodyContact& out = w.contacts[b];
   if (s.removedTotal == 0) return;
   const kernels::Window& win = s.field.win;
-  const std::size_t n = win.size();
-  const DeformationOptions& opt = m.options.deformation;
-  if (s.depositGiven) {
-    for (std::size_t k = 0; k < n; ++k) {
-      if (s.deposit[k] == 0) continue;
-      if (opt.trackRuts) w.ruts.added(win.i0 + win.li(k), win.j0 + win.lj(k), s.deposit[k]);
-      s.units[k] += s.deposit[k];
-      w.terrain.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
-      s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
+  const bool ruts = m.options.deformation.trackRuts;
+  for (std::size_t c = 0; c < s.changes.size(); ++c) {
+    const BodyScratch::NodeChange& ch = s.changes[c];
+    const std::int64_t i = win.i0 + win.li(std::size_t(ch.k)), j = win.j0 + win.lj(std::size_t(ch.k));
+    if (ruts) {
+      if (c < s.depositChanges)
+        w.ruts.added(i, j, ch.amount);
+      else
+        w.ruts.lowered(b, i, j, ch.amount);
     }
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!s.lowered[k]) continue;
-    if (opt.trackRuts) w.ruts.lowered(b, win.i0 + win.li(k), win.j0 + win.lj(k), s.removed[k]);
-    s.units[k] -= s.removed[k];
-    w.terrain.setOffset(win.i0 + win.li(k), win.j0 + win.lj(k), std::int32_t(s.units[k]));
-    s.field.h[k] = s.field.h0[k] + HeightField::toMetres(std::int32_t(s.units[k]));
+    w.terrain.setOffset(i, j, ch.units);
   }
   w.displacedTotal += out.displacedVolume;
   w.depositedTotal += out.depositedVolume;

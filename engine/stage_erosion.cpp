@@ -161,13 +161,94 @@ int groupOfNode(const ErosionState& e, std::int64_t T, const kernels::ErosionNod
   return g;
 }
 
+// Sizes the per-body state erosion keeps (once; a no-op after the first step).
+void sizeErosionState(World& w) {
+  ErosionState& e = w.erosion;
+  const std::size_t nb = w.scratch.size();
+  if (e.held.size() == nb && e.bodySeeds.size() == nb) return;
+  e.held.resize(nb);
+  e.heldLast.resize(nb);
+  e.heldWindow.resize(nb);
+  e.heldWindowLast.resize(nb);
+  e.reach.resize(nb);
+  e.bodySeeds.resize(nb);
+  e.bodyRow.resize(nb);
+  e.prepared.assign(nb, 0);
+}
+
+bool erosionOn(const Model& m) { return m.options.deformation.enabled && m.options.deformation.erosion; }
+
+double dzLimitOf(const Model& m) { return m.grid.spacing * std::tan(m.soil.repose); }
+
 }  // namespace
+
+void beginErosionStep(const Model& m, World& w) {
+  if (erosionOn(m)) sizeErosionState(w);
+}
+
+// What body b holds this step (it presses a node or sits less than dz_limit above it: soil
+// cannot flow into room the body occupies; behind a rolling wheel's lowest point the gap is
+// ~0, and refill there would be pressed again at once as a sliver of contact), how far
+// erosion may reach around it, and the seeds it gives: the free 8-neighbours of the nodes it
+// lowered (where deposition puts soil) and the nodes it let go of. Reads the body's own
+// scratch after its planned displacement, writes its own entries: bodies run in parallel.
+void holdAndSeed(const Model& m, World& w, std::size_t b) {
+  if (!erosionOn(m)) return;
+  ErosionState& e = w.erosion;
+  const double dzLimit = dzLimitOf(m);
+  const BodyScratch& s = w.scratch[b];
+  const kernels::Window& win = s.field.win;
+  e.held[b].swap(e.heldLast[b]);
+  std::swap(e.heldWindow[b], e.heldWindowLast[b]);
+  std::vector<std::uint8_t>& held = e.held[b];
+  const std::size_t n = std::min(win.size(), s.field.inside.size());
+  e.heldWindow[b] = win;
+  held.assign(win.size(), 0);
+  for (std::size_t k = 0; k < n; ++k) held[k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < dzLimit;
+  // A body that lifts clear of the soil has an empty window; its reach stays where it last
+  // touched, so what it left unsettled goes on relaxing there.
+  const int margin = int(std::ceil(m.options.deformation.erosionMargin / m.grid.spacing));
+  kernels::Window& r = e.reach[b];
+  if (win.size() > 0) {
+    r = win;
+    r.i0 -= margin, r.j0 -= margin, r.nx += 2 * margin, r.ny += 2 * margin;
+  }
+  std::vector<kernels::ErosionNode>& seeds = e.bodySeeds[b];
+  seeds.clear();
+  if (s.lowered.size() == win.size()) {
+    // A free node with a lowered one among its 8 neighbours: OR the three rows around, then
+    // the three columns.
+    std::vector<std::uint8_t>& column = e.bodyRow[b];
+    column.resize(std::size_t(win.nx) + 2);
+    for (int lj = 0; lj < win.ny; ++lj) {
+      const std::uint8_t* mid = &s.lowered[win.index(0, lj)];
+      const std::uint8_t* lo = lj > 0 ? mid - win.nx : mid;
+      const std::uint8_t* hi = lj + 1 < win.ny ? mid + win.nx : mid;
+      column[0] = column[std::size_t(win.nx) + 1] = 0;
+      for (int li = 0; li < win.nx; ++li) column[std::size_t(li) + 1] = std::uint8_t(lo[li] | mid[li] | hi[li]);
+      const std::uint8_t* rowHeld = &held[win.index(0, lj)];
+      for (int li = 0; li < win.nx; ++li)
+        if (!rowHeld[li] && (column[std::size_t(li)] | column[std::size_t(li) + 1] | column[std::size_t(li) + 2]))
+          seeds.push_back({win.i0 + li, win.j0 + lj});
+    }
+  }
+  const kernels::Window& last = e.heldWindowLast[b];
+  const std::vector<std::uint8_t>& was = e.heldLast[b];
+  for (int lj = 0; lj < last.ny; ++lj)
+    for (int li = 0; li < last.nx; ++li) {
+      if (!was[last.index(li, lj)]) continue;
+      const std::int64_t i = last.i0 + li, j = last.j0 + lj;
+      if (contains(win, i, j) && held[win.index(int(i - win.i0), int(j - win.j0))]) continue;
+      seeds.push_back({i, j});
+    }
+  e.prepared[b] = 1;
+}
 
 // Spec §6, (12)-(13): slopes relax towards the angle of repose, as an active set of tiles
 // that persists from step to step. Each step seeds it with the tiles where the bodies changed
-// the soil (the non-held neighbours of lowered nodes: where deposition puts soil) and where a
-// body let go of nodes it held; what a step leaves over the tolerance (its pass cap) seeds the
-// next. Nodes a body holds take no part.
+// the soil and where a body let go of nodes it held (holdAndSeed, run with each body's stages
+// in step(); here for any body it has not run for); what a step leaves over the tolerance
+// (its pass cap) seeds the next. Nodes a body holds take no part.
 void erodeSoil(const Model& m, World& w) {
   ErosionState& e = w.erosion;
   e.iterations = 0;
@@ -176,80 +257,24 @@ void erodeSoil(const Model& m, World& w) {
   e.movedVolume = 0.0;
   e.netUnits = 0;
   e.tiles = e.tileSweeps = e.nodeVisits = 0;
-  if (!m.options.deformation.enabled || !m.options.deformation.erosion) return;
+  if (!erosionOn(m)) return;
   kernels::ErosionOptions opt;
-  opt.dzLimit = m.grid.spacing * std::tan(m.soil.repose);
+  opt.dzLimit = dzLimitOf(m);
   opt.tolerance = m.options.deformation.erosionTolerance * opt.dzLimit;
   opt.maxIterations = m.options.deformation.erosionMaxIterations;
   opt.tile = m.options.deformation.erosionTile;
   const std::int64_t T = opt.tile;
   const std::size_t nb = w.scratch.size();
+  sizeErosionState(w);
+  for (std::size_t b = 0; b < nb; ++b)
+    if (!e.prepared[b]) holdAndSeed(m, w, b);
+  std::fill(e.prepared.begin(), e.prepared.end(), std::uint8_t(0));
 
-  // What each body holds this step, and how far erosion may reach around it.
-  e.held.swap(e.heldLast);
-  e.heldWindow.swap(e.heldWindowLast);
-  e.held.resize(nb);
-  e.heldWindow.resize(nb);
-  e.reach.resize(nb);
-  const int margin = int(std::ceil(m.options.deformation.erosionMargin / m.grid.spacing));
-  for (std::size_t b = 0; b < nb; ++b) {
-    const BodyScratch& s = w.scratch[b];
-    const kernels::Window& win = s.field.win;
-    const std::size_t n = std::min(win.size(), s.field.inside.size());
-    e.heldWindow[b] = win;
-    e.held[b].assign(win.size(), 0);
-    // A node is held when a body presses it or sits less than dz_limit above it: soil
-    // cannot flow into room the body occupies (behind a rolling wheel's lowest point the
-    // gap is ~0, and refill there would be pressed again at once as a sliver of contact).
-    for (std::size_t k = 0; k < n; ++k)
-      e.held[b][k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < opt.dzLimit;
-    // A body that lifts clear of the soil has an empty window; its reach stays where it last
-    // touched, so what it left unsettled goes on relaxing there.
-    kernels::Window& r = e.reach[b];
-    if (win.size() > 0) {
-      r = win;
-      r.i0 -= margin, r.j0 -= margin, r.nx += 2 * margin, r.ny += 2 * margin;
-    }
-  }
-
-  // Seeds: what the last step left unsettled, the nodes the bodies deposited on (the free
-  // 8-neighbours of lowered nodes), the nodes a body let go of.
+  // Seeds: what the last step left unsettled, then each body's in body order.
   kernels::ErosionSeeds& seeds = e.seeds;
   seeds.clear();
   seeds.nodes.assign(e.carry.begin(), e.carry.end());
-  for (std::size_t b = 0; b < nb; ++b) {
-    const BodyScratch& s = w.scratch[b];
-    const kernels::Window& win = e.heldWindow[b];
-    const std::vector<std::uint8_t>& held = e.held[b];
-    if (s.lowered.size() == win.size()) {
-      // A free node with a lowered one among its 8 neighbours: OR the three rows around, then
-      // the three columns.
-      std::vector<std::uint8_t>& column = e.rowScratch;
-      column.resize(std::size_t(win.nx) + 2);
-      for (int lj = 0; lj < win.ny; ++lj) {
-        const std::uint8_t* mid = &s.lowered[win.index(0, lj)];
-        const std::uint8_t* lo = lj > 0 ? mid - win.nx : mid;
-        const std::uint8_t* hi = lj + 1 < win.ny ? mid + win.nx : mid;
-        column[0] = column[std::size_t(win.nx) + 1] = 0;
-        for (int li = 0; li < win.nx; ++li) column[std::size_t(li) + 1] = std::uint8_t(lo[li] | mid[li] | hi[li]);
-        const std::uint8_t* rowHeld = &held[win.index(0, lj)];
-        for (int li = 0; li < win.nx; ++li)
-          if (!rowHeld[li] && (column[std::size_t(li)] | column[std::size_t(li) + 1] | column[std::size_t(li) + 2]))
-            seeds.nodes.push_back({win.i0 + li, win.j0 + lj});
-      }
-    }
-    if (b < e.heldLast.size()) {
-      const kernels::Window& last = e.heldWindowLast[b];
-      const std::vector<std::uint8_t>& was = e.heldLast[b];
-      for (int lj = 0; lj < last.ny; ++lj)
-        for (int li = 0; li < last.nx; ++li) {
-          if (!was[last.index(li, lj)]) continue;
-          const std::int64_t i = last.i0 + li, j = last.j0 + lj;
-          if (contains(win, i, j) && held[win.index(int(i - win.i0), int(j - win.j0))]) continue;
-          seeds.nodes.push_back({i, j});
-        }
-    }
-  }
+  for (std::size_t b = 0; b < nb; ++b) seeds.nodes.insert(seeds.nodes.end(), e.bodySeeds[b].begin(), e.bodySeeds[b].end());
 
   // Groups of bodies whose domains can meet; each relaxes on its own, the groups in parallel.
   // Tiles of different groups are never neighbours (a group's tiles are more than one tile
@@ -261,6 +286,18 @@ void erodeSoil(const Model& m, World& w) {
     ErosionState::Group& G = e.groups[g];
     TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow, G.baseCache);
     G.report = kernels::relax(G.scratch.tiles, sd, source, HeightField::kUnit, opt);
+    // The nodes that changed, listed by the thread that relaxed them: the write-back, on one
+    // thread, reads only this list.
+    G.changes.clear();
+    const kernels::ErosionTiles& tiles = G.scratch.tiles;
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+      const kernels::ErosionTileKey& key = tiles.key(t);
+      for (int y = 0; y < opt.tile; ++y)
+        for (int x = 0; x < opt.tile; ++x) {
+          const std::int64_t d = tiles.change(t, x, y);
+          if (d != 0) G.changes.push_back({key.ti * T + x, key.tj * T + y, d});
+        }
+    }
   };
   if (ng <= 1) {
     relaxGroup(0, seeds);
@@ -290,18 +327,11 @@ void erodeSoil(const Model& m, World& w) {
     const kernels::ErosionTiles& tiles = e.groups[g].scratch.tiles;
     const kernels::ErosionReport& r = e.groups[g].report;
     e.carry.insert(e.carry.end(), tiles.unsettled().begin(), tiles.unsettled().end());
-    for (std::size_t t = 0; t < tiles.size(); ++t) {
-      const kernels::ErosionTileKey& key = tiles.key(t);
-      for (int y = 0; y < opt.tile; ++y)
-        for (int x = 0; x < opt.tile; ++x) {
-          const std::int64_t d = tiles.change(t, x, y);
-          if (d == 0) continue;
-          const std::int64_t i = key.ti * T + x, j = key.tj * T + y;
-          e.netUnits += d;
-          if (m.options.deformation.trackRuts) w.ruts.added(i, j, d);
-          // The change added to the stored offset: exact whatever the base's rounding.
-          w.terrain.setOffset(i, j, std::int32_t(std::int64_t(w.terrain.offset(i, j)) + d));
-        }
+    for (const ErosionState::Change& c : e.groups[g].changes) {
+      e.netUnits += c.units;
+      if (m.options.deformation.trackRuts) w.ruts.added(c.i, c.j, c.units);
+      // The change added to the stored offset: exact whatever the base's rounding.
+      w.terrain.setOffset(c.i, c.j, std::int32_t(std::int64_t(w.terrain.offset(c.i, c.j)) + c.units));
     }
     rep.iterations = std::max(rep.iterations, r.iterations);
     rep.converged = rep.converged && r.converged;

@@ -26,6 +26,10 @@ void bodyStages(const Model& m, World& w, std::size_t b, const kernels::Window& 
     planDisplacement(m, w, b);
   }
   t.displacement -= t.deposition - deposition;
+  {
+    const StageClock clock(t.erosion);
+    holdAndSeed(m, w, b);
+  }
 }
 
 void commitTimed(const Model& m, World& w, std::size_t b) {
@@ -68,6 +72,7 @@ void step(const Model& m, World& w, double dt) {
   // (one offset bound for all of them, so their windows do not depend on the order), then
   // committed in body order. The decision depends on the poses only, never on the thread
   // count, so the numbers are the same on any number of threads.
+  beginErosionStep(m, w);
   const std::int32_t bound = w.terrain.maxOffsetBound();
   independentBodies(m, w, bound, w.bodyWindows, w.independent);
   w.parallelSet.clear();
@@ -107,6 +112,7 @@ void step(const Model& m, World& w, double dt) {
   t.contact += ser.contact + scale * par.contact;
   t.displacement += ser.displacement + scale * par.displacement;
   t.deposition += ser.deposition + scale * par.deposition;
+  t.erosion += ser.erosion + scale * par.erosion;
   {
     const StageClock clock(t.erosion);
     erodeSoil(m, w);

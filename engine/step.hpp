@@ -28,7 +28,13 @@ void detectFootprintIn(const Model& m, World& w, std::size_t body, const kernels
 void contactForces(const Model& m, World& w, std::size_t body);       // stage_contact.cpp
 void planDisplacement(const Model& m, World& w, std::size_t body);    // stage_displacement.cpp
 void commitDisplacement(const Model& m, World& w, std::size_t body);  // stage_displacement.cpp
-void erodeSoil(const Model& m, World& w);                             // stage_erosion.cpp
+// stage_erosion.cpp. beginErosionStep sizes erosion's per-body state (serial, before the
+// bodies' stages); holdAndSeed(body) records what the body holds and the seeds it gives, from
+// its own scratch after planDisplacement (bodies in parallel); erodeSoil relaxes the slopes,
+// running holdAndSeed first for any body it has not run for this step.
+void beginErosionStep(const Model& m, World& w);
+void holdAndSeed(const Model& m, World& w, std::size_t body);
+void erodeSoil(const Model& m, World& w);
 
 // Which bodies share no soil with any other this step: a body reads and writes only its
 // footprint window (the deposit's border is inside its ring), so bodies whose windows

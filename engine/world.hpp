@@ -58,6 +58,15 @@ struct BodyScratch {
   std::uint64_t nodeRaysWalked = 0;     // node rays the convex fast path settled (rays, subcell)
   std::uint64_t nodeRaysCast = 0;       // node rays cast with Embree
   std::uint64_t nodeRaysOutside = 0;    // nodes beyond the body's bounds (no ray)
+  // The nodes the commit writes, as planned: window index, the new offset [units] and the
+  // units deposited (the first depositChanges entries) or lowered (the rest).
+  struct NodeChange {
+    std::int32_t k;
+    std::int32_t units;
+    std::int64_t amount;
+  };
+  std::vector<NodeChange> changes;
+  std::size_t depositChanges = 0;
   std::int64_t removedTotal = 0;        // units planned to be lowered this step (0: nothing to commit)
   bool depositGiven = false;            // the planned deposit holds all of it
   StageTimes timing;                    // this body's stages this step [s]
@@ -72,16 +81,23 @@ struct ErosionState {
   std::vector<std::vector<std::uint8_t>> held, heldLast;
   std::vector<kernels::Window> heldWindow, heldWindowLast;
   std::vector<kernels::Window> reach;                // per body: its last non-empty window grown by erosion_margin
-  std::vector<std::uint8_t> rowScratch;              // one row of a window
+  std::vector<std::vector<kernels::ErosionNode>> bodySeeds;  // per body: the seeds it gave this step
+  std::vector<std::vector<std::uint8_t>> bodyRow;    // per body: one row of its window (scratch)
+  std::vector<std::uint8_t> prepared;                // per body: holdAndSeed ran for this step
   // Bodies whose erosion domains cannot meet (their reach's tiles are more than one tile
   // apart) relax as separate problems, in parallel: per such group its own tiles, seeds and
   // read buffers.
+  struct Change {
+    std::int64_t i, j;     // global node
+    std::int64_t units;    // added to its offset [units]
+  };
   struct Group {
     kernels::ErosionScratch scratch;   // its tiles and seeds
     std::vector<std::int64_t> block;   // one tile's offsets as read [units]
     std::vector<double> baseRow;       // one row of a tile's base heights [m]
     BaseTileCache baseCache;           // base heights [units] of the tiles it loaded lately
     kernels::ErosionReport report;     // what its relaxation did this step
+    std::vector<Change> changes;       // the nodes it changed this step, in tile order
   };
   std::vector<Group> groups;
   struct TileRect {

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "engine/mesh_generators.hpp"
+#include "engine/step.hpp"
 #include "scenarios/prescribed.hpp"
 #include "kernels/erosion.hpp"
 #include "test_models.hpp"
@@ -408,4 +409,35 @@ TEST(Erosion, OneAndTwoThreadsGiveTheSameRut) {
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
   EXPECT_GT(*std::max_element(one.second.begin(), one.second.end()), 0);
+}
+
+TEST(Erosion, TheStageCalledAloneAfterEachStepGivesTheStepsTerrain) {
+  // step() records what each body holds and the seeds it gives with the body's own stages
+  // (holdAndSeed, in parallel); erodeSoil called by itself after a step run without erosion
+  // (as the erosion benchmark does) records them itself. Both must leave the same soil,
+  // node for node, and move the same volume: a seed lost or left over from an earlier step
+  // in either path would change it.
+  auto rut = [](bool alone) {
+    scm::Model m = wheelModel(0.005);
+    m.options.deformation.erosionMaxIterations = 3;  // leave some unsettled: carry-over too
+    scm::Model rest = m;
+    rest.options.deformation.erosion = !alone;
+    scm::World w;
+    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 10), 0.46, 0.005));
+    rest.bodies = m.bodies;
+    scm::Pose p;
+    p.position = {-0.4, 0.0, 0.15};
+    scm::runPrescribed(
+        rest, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.13, 0.05)},
+        0.01, 120, [&](std::size_t, double) {
+          if (alone) scm::erodeSoil(m, w);
+        });
+    std::vector<std::int64_t> soil;
+    w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) { soil.insert(soil.end(), {i, j, u}); });
+    return std::pair{soil, w.erodedMovedTotal};
+  };
+  const auto inStep = rut(false), alone = rut(true);
+  EXPECT_GT(inStep.second, 0.0);
+  EXPECT_EQ(inStep.first, alone.first);
+  EXPECT_EQ(inStep.second, alone.second);
 }
