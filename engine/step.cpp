@@ -44,7 +44,14 @@ void independentBodies(const Model& m, const World& w, std::int32_t offsetBound,
   const std::size_t nb = w.bodies.size();
   independent.assign(nb, 1);
   win.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) win[b] = footprintWindow(m, w, b, offsetBound);
+  // Each window is the body's own (its pose and the bound): found in parallel, ~5 us each
+  // over a DEM base.
+  if (nb > 1)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t b = r.begin(); b != r.end(); ++b) win[b] = footprintWindow(m, w, b, offsetBound);
+    });
+  else
+    for (std::size_t b = 0; b < nb; ++b) win[b] = footprintWindow(m, w, b, offsetBound);
   for (std::size_t a = 0; a < nb; ++a) {
     const kernels::Window& ra = win[a];
     if (ra.size() == 0) continue;
