@@ -9,7 +9,8 @@ add_executable(scm_bench
   bench_erosion.cpp
   bench_deposition.cpp
   bench_rig.cpp
-  bench_terrain.cpp)
+  bench_terrain.cpp
+  bench_host.cpp)
 # OpenVDB directly: bench_terrain measures candidate tree layouts beside HeightField's.
 target_link_libraries(scm_bench PRIVATE scm TBB::tbb OpenVDB::openvdb benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(scm_bench PRIVATE ${SCM_WARNINGS})
