@@ -87,6 +87,18 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
       out.displacedVolume = 0.0;
       return;
     }
+    if (opt.depositionRoomCap) {
+      // How far each node may rise: to d tan(repose) below the body's underside (where the
+      // body is above it at all; beyond its bounds zb is +inf).
+      s.capacity.resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double room = s.field.zb[k] - s.field.h[k] - gap;  // [m]
+        s.capacity[k] = !(room < HeightField::kRange) ? kernels::kNoLimit
+                        : room > 0.0                  ? std::int64_t(room / HeightField::kUnit)
+                                                      : 0;
+      }
+      kernels::capDeposit(s.deposit, s.capacity, s.depositOriginal);
+    }
     out.depositedVolume = double(given) * HeightField::kUnit * cell;
   }
   applyPlan(w.scratch[b], opt.deposition && s.depositGiven);

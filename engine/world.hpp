@@ -46,6 +46,8 @@ struct BodyScratch {
   std::vector<std::int64_t> deposit;    // units deposited per node this step
   std::vector<std::uint8_t> lowered;    // node lowered to the body this step
   std::vector<std::uint8_t> room;       // the body leaves room for deposit above the node
+  std::vector<std::int64_t> capacity;   // how far deposit may raise the node [units] (room cap)
+  std::vector<std::int64_t> depositOriginal;  // the deposit before the room cap [units]
   kernels::DepositionScratch deposition;
   // Janosi-Hanamoto shear displacement: this step's (window-indexed) and the last step's
   // with the window it was laid out in.

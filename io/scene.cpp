@@ -379,6 +379,7 @@ ModelOptions readOptions(const JsonNode& o) {
   opt.deformation.exponent = o.integer("deposition_exponent", 3, 1, 5);
   if (opt.deformation.exponent % 2 == 0)
     throwInput(o.file, o.field("deposition_exponent"), std::to_string(opt.deformation.exponent), "must be 1, 3 or 5");
+  opt.deformation.depositionRoomCap = o.boolean("deposition_room_cap", opt.deformation.depositionRoomCap);
   opt.deformation.erosion = o.boolean("erosion", true);
   opt.deformation.erosionMaxIterations = o.integer("erosion_max_iterations", opt.deformation.erosionMaxIterations, 0, 1000000);
   opt.deformation.erosionTolerance = o.positive("erosion_tolerance", opt.deformation.erosionTolerance);

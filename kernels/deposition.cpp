@@ -556,4 +556,56 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
   return given;
 }
 
+std::int64_t capDeposit(std::vector<std::int64_t>& deposit, const std::vector<std::int64_t>& capacity,
+                        std::vector<std::int64_t>& original) {
+  const std::size_t n = deposit.size();
+  original = deposit;
+  std::int64_t excess = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (deposit[k] <= 0) continue;
+    const std::int64_t cap = std::max<std::int64_t>(0, capacity[k]);
+    if (deposit[k] > cap) excess += deposit[k] - cap, deposit[k] = cap;
+  }
+  const std::int64_t moved = excess;
+  // Water-filling: each round shares the excess over the receivers with room left, by what
+  // they first got (shares rounded down); a round that fills no receiver gives what its
+  // rounding left unit by unit in index order. So each round fills a receiver or places
+  // everything: at most as many rounds as receivers, in practice two or three.
+  while (excess > 0) {
+    std::int64_t weight = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (original[k] > 0 && deposit[k] < capacity[k]) weight += original[k];
+    if (weight == 0) break;
+    std::int64_t placed = 0;
+    bool filled = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(original[k] > 0 && deposit[k] < capacity[k])) continue;
+      const std::int64_t share = std::int64_t((__int128)excess * original[k] / weight);
+      const std::int64_t add = std::min(share, capacity[k] - deposit[k]);
+      deposit[k] += add, placed += add;
+      filled = filled || deposit[k] == capacity[k];
+    }
+    if (!filled)
+      for (std::size_t k = 0; k < n && placed < excess; ++k)
+        if (original[k] > 0 && deposit[k] < capacity[k]) {
+          const std::int64_t add = std::min(excess - placed, capacity[k] - deposit[k]);
+          deposit[k] += add, placed += add;
+        }
+    excess -= placed;
+  }
+  if (excess > 0) {  // no room left anywhere: as the uncapped deposit would, in proportion
+    std::int64_t weight = 0, placed = 0;
+    std::size_t last = n;
+    for (std::size_t k = 0; k < n; ++k)
+      if (original[k] > 0) weight += original[k], last = k;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (original[k] <= 0) continue;
+      const std::int64_t add = std::int64_t((__int128)excess * original[k] / weight);
+      deposit[k] += add, placed += add;
+    }
+    deposit[last] += excess - placed;
+  }
+  return moved;
+}
+
 }  // namespace scm::kernels

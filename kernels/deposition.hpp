@@ -8,6 +8,7 @@
 // lower border index), so the deposit equals the removal exactly, on any thread count.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "kernels/window.hpp"
@@ -96,5 +97,15 @@ std::int64_t depositDisplaced(const Window& w, const std::vector<std::uint8_t>& 
                               const std::vector<Eigen::Vector3d>& normal,
                               int exponent, DepositionScratch& scratch, std::vector<std::int64_t>& deposit,
                               DepositionPath path = DepositionPath::Automatic);
+
+// Deposit no higher than the room the body leaves: capacity[n] [units] is how far node n
+// may rise (the body's underside above it less d tan(repose); kNoLimit where the body is
+// not above it). What a node got beyond its capacity goes to the nodes that got deposit and
+// have capacity left, in proportion to what they got, until it is placed; what no capacity
+// is left for is spread over the receivers in proportion all the same. Integer and exact:
+// the sum of deposit[] is unchanged. `original`: scratch. Returns the units moved.
+inline constexpr std::int64_t kNoLimit = std::numeric_limits<std::int64_t>::max();
+std::int64_t capDeposit(std::vector<std::int64_t>& deposit, const std::vector<std::int64_t>& capacity,
+                        std::vector<std::int64_t>& original);
 
 }  // namespace scm::kernels

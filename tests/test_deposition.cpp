@@ -281,3 +281,45 @@ TEST(Deposition, ReusedScratchGivesWhatAFreshOneGives) {
     EXPECT_EQ(a.deposit, b.deposit) << "trial " << trial;
   }
 }
+
+TEST(DepositionRoomCap, KeepsTheTotalExactAndNoNodeAboveItsRoomWhileThereIsRoom) {
+  // Random deposits and capacities (some unlimited, some zero): the sum is unchanged to the
+  // unit; while the receivers' capacity holds the total, no node ends above its capacity;
+  // nodes that got nothing get nothing; a node under its capacity never loses deposit.
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t n = 1 + rng() % 200;
+    std::vector<std::int64_t> deposit(n, 0), capacity(n), original;
+    std::int64_t room = 0, total = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (rng() % 3) deposit[k] = std::int64_t(rng() % 100000);
+      const int kind = int(rng() % 5);
+      capacity[k] = kind == 0 ? scm::kernels::kNoLimit : kind == 1 ? 0 : std::int64_t(rng() % 150000);
+      total += deposit[k];
+      if (deposit[k] > 0) room = capacity[k] == scm::kernels::kNoLimit || room == scm::kernels::kNoLimit
+                                     ? scm::kernels::kNoLimit
+                                     : room + capacity[k];
+    }
+    const std::vector<std::int64_t> before = deposit;
+    scm::kernels::capDeposit(deposit, capacity, original);
+    EXPECT_EQ(std::accumulate(deposit.begin(), deposit.end(), std::int64_t(0)), total) << "trial " << trial;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (before[k] == 0) EXPECT_EQ(deposit[k], 0) << "trial " << trial << " node " << k;
+      if (before[k] <= capacity[k]) EXPECT_GE(deposit[k], before[k]) << "trial " << trial << " node " << k;
+      if (room >= total) EXPECT_LE(deposit[k], capacity[k]) << "trial " << trial << " node " << k;
+    }
+  }
+}
+
+TEST(DepositionRoomCap, TheExcessGoesInProportionToWhatTheReceiversGot) {
+  // Node 0 may take 100 of its 1000; nodes 1 and 2 (unlimited) got 300 and 100: the 900
+  // over goes 3:1, so 675 and 225 on top.
+  std::vector<std::int64_t> deposit{1000, 300, 100, 0}, capacity{100, scm::kernels::kNoLimit, scm::kernels::kNoLimit, 5},
+      original;
+  EXPECT_EQ(scm::kernels::capDeposit(deposit, capacity, original), 900);
+  EXPECT_EQ(deposit, (std::vector<std::int64_t>{100, 975, 325, 0}));
+  // No room anywhere: spread as the deposit was, the total kept.
+  std::vector<std::int64_t> full{40, 60}, none{0, 0};
+  scm::kernels::capDeposit(full, none, original);
+  EXPECT_EQ(full, (std::vector<std::int64_t>{40, 60}));
+}
