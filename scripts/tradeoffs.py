@@ -3,7 +3,7 @@
 
 Three cases with references, each run at a baseline setting, at one change of it at a time
 (the paper's columns, the sampled sub-cell lattice's samples, centrality, deposition /
-erosion, the erosion pass cap) and over the full matrix of footprint (rays, traced,
+erosion, deposit capped at the room the body leaves, the erosion pass cap) and over the full matrix of footprint (rays, traced,
 lattice) x grid spacing (10, 5, 2.5 mm) x dt (1e-2, 1e-3 s), with `scm run` on one thread:
 
   bevameter  the 0.15 m probe of probe-press-dry-sand.json pushed 2 cm into dry sand: its
@@ -47,6 +47,13 @@ ONE_AT_A_TIME = [
     ("no-deposition-dt-1e-3", "deposition and erosion off, dt 1e-3 s",
      {"options": {"deposition": False, "erosion": False}, "dt": 0.001}),
     ("no-erosion", "erosion off", {"options": {"erosion": False}}),
+    ("room-cap", "deposit capped at the room the body leaves", {"options": {"deposition_room_cap": True}}),
+    ("room-cap-dt-1e-3", "deposit capped at the room the body leaves, dt 1e-3 s",
+     {"options": {"deposition_room_cap": True}, "dt": 0.001}),
+    ("room-cap-10mm", "deposit capped at the room the body leaves, 10 mm",
+     {"options": {"deposition_room_cap": True}, "spacing": 0.01}),
+    ("room-cap-2.5mm-dt-1e-3", "deposit capped at the room the body leaves, 2.5 mm, dt 1e-3 s",
+     {"options": {"deposition_room_cap": True}, "spacing": 0.0025, "dt": 0.001}),
     ("erosion-cap-5", "erosion: at most 5 passes a step", {"options": {"erosion_max_iterations": 5}}),
 ]
 # And the full matrix of the three that cost most: footprint x grid x dt.
@@ -154,6 +161,15 @@ def plot(rows, path):
     return True
 
 
+def spread(by, names):
+    """'within X % of their mean' over the pull runs named (those present)."""
+    v = [by[("pull", n)]["value"] for n in names if ("pull", n) in by]
+    if not v:
+        return "not measured"
+    mean = sum(v) / len(v)
+    return f"all within {100 * max(abs(x / mean - 1) for x in v):.1f} % of their mean {mean:.2f} N"
+
+
 def doc(rows, path, image):
     described = {n: d for n, d, _ in SETTINGS}
     lines = [
@@ -238,7 +254,21 @@ def doc(rows, path, image):
                  "without" if ('pull', 'no-deposition-dt-1e-3') in by else "") + ",",
               "and deposition carries about half the pull at this slip (`no-deposition`); the same",
               "holds for the binary before the predicted-force slide (61e95cc: 20.65 N at dt 0.01 s, 14.36 N at",
-              "1e-3 s, 5 mm). Measure the pull at the dt the application runs at.", ""]
+              "1e-3 s, 5 mm). The cause is the paper's deposition rule, which lets one step's deposit fill a",
+              "border node past the room the body leaves (`docs/model.md`, \"Deposit no higher than the room\"):",
+              "with `deposition_room_cap` on, the pull is "
+              + (", ".join(f"{by[('pull', k)]['value']:.2f} N ({w})" for k, w in
+                           (("room-cap-10mm", "10 mm, dt 1e-2 s"), ("room-cap", "5 mm, dt 1e-2 s"),
+                            ("room-cap-dt-1e-3", "5 mm, dt 1e-3 s"), ("room-cap-2.5mm-dt-1e-3", "2.5 mm, dt 1e-3 s"))
+                           if ('pull', k) in by))
+              + f" against {by[('pull', 'traced-10mm-dt0.01')]['value']:.2f}, {by[('pull', 'baseline')]['value']:.2f}, "
+              f"{by[('pull', 'traced-5mm-dt0.001')]['value']:.2f} and {by[('pull', 'traced-2.5mm-dt0.001')]['value']:.2f} N with "
+              "the paper's rule: " + spread(by, ["room-cap-10mm", "room-cap", "room-cap-dt-1e-3", "room-cap-2.5mm-dt-1e-3"])
+              + " against " + spread(by, ["traced-10mm-dt0.01", "baseline", "traced-5mm-dt0.001", "traced-2.5mm-dt0.001"])
+              + ". Its errors in the table are against the",
+              "paper's rule at 2.5 mm and dt 1e-3 s, a different model. With the paper's rule, measure the pull at",
+              "the dt and grid the application runs at; with the cap, 10 mm and dt 1e-2 s give the pull of the",
+              "finest setting to within that spread.", ""]
     open(path, "w").write("\n".join(lines))
 
 
