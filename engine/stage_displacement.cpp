@@ -101,7 +101,7 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
     }
     out.depositedVolume = double(given) * HeightField::kUnit * cell;
   }
-  applyPlan(w.scratch[b], opt.deposition && s.depositGiven);
+  applyPlan(s, opt.deposition && s.depositGiven);
 }
 
 // Writes what planDisplacement decided into the terrain (and the rut ledger), in body order.
