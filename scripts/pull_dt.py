@@ -16,20 +16,15 @@ import csv
 import json
 import os
 
-from scm_runs import ROOT, load_scene, run_scene
+from scm_runs import ROOT, run_scene
+from tradeoffs import case_scene
 
 STEPS = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4]
 
 
 def pull(scm, folder, tag, dt, options):
-    s = load_scene("wheel-slip-sweep")
-    s["rig"]["slips"] = [0.2]
-    s["duration"] = 6.0
-    s["rig"]["steady_from"] = 4.0
-    s["dt"] = dt
-    s["outputs"]["series_every"] = max(1, round(0.01 / dt))
-    s["options"].update(options)
-    summary, _, warnings = run_scene(scm, s, folder, tag, "pull_dt")
+    """The trade's pull case (scripts/tradeoffs.py) at this dt with these options."""
+    summary, _, warnings = run_scene(scm, case_scene("pull", {"dt": dt, "options": options}), folder, tag, "pull_dt")
     return summary["sweep"][0], warnings
 
 

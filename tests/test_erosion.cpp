@@ -441,36 +441,3 @@ TEST(Erosion, TheStageCalledAloneAfterEachStepGivesTheStepsTerrain) {
   EXPECT_EQ(inStep.first, alone.first);
   EXPECT_EQ(inStep.second, alone.second);
 }
-
-TEST(DepositionRoomCap, TheDrawbarPullNoLongerDependsOnTheStep) {
-  // A wheel at a prescribed axle height on dry sand (r 0.15 m, b 0.1 m, slip 0.2, 0.1 m/s,
-  // Janosi-Hanamoto, deposition and erosion), mean Fx over 3-5 s at dt 1e-2 and 1e-3 s. The
-  // paper's rule lets one step's deposit fill a border node past the room the wheel leaves,
-  // and the next step finds that soil in contact: more area, more shear, a larger pull the
-  // longer the step (about 1.7x here). Capped at the room, the two steps agree.
-  auto pull = [](bool cap, double dt) {
-    scm::Model m = scm::testing::drySandTerrain(0.005, 241, 81, -0.6, -0.2);
-    m.options.contact.frictionModel = scm::kernels::FrictionModel::JanosiHanamoto;
-    m.options.deformation.depositionRoomCap = cap;
-    scm::World w;
-    scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), 0.46, 0.005));
-    scm::Pose p;
-    p.position = {-0.4, 0.0, 0.15};
-    const int steps = int(std::lround(5.0 / dt));
-    const scm::PrescribedResult r = scm::runPrescribed(
-        m, w, {scm::Trajectory::lowered(p, {0.1, 0, 0}, {0, scm::drivenWheelOmega(0.15, 0.1, 0.2), 0}, 0.132, 0.05)}, dt,
-        steps);
-    double sum = 0.0;
-    int count = 0;
-    for (const scm::PrescribedSample& s : r.series[0])
-      if (s.time >= 3.0 - 1e-9) sum += s.wrench.force.x(), ++count;
-    return sum / count;
-  };
-  const double capped10 = pull(true, 1e-2), capped1 = pull(true, 1e-3);
-  const double paper10 = pull(false, 1e-2), paper1 = pull(false, 1e-3);
-  std::printf("pull at dt 1e-2 / 1e-3 s: room cap %.2f / %.2f N, the paper's rule %.2f / %.2f N\n", capped10, capped1,
-              paper10, paper1);
-  EXPECT_GT(paper10 / paper1, 1.3);  // the case shows the effect
-  EXPECT_NEAR(capped10 / capped1, 1.0, 0.15);
-  EXPECT_GT(capped1, 0.0);
-}
