@@ -21,8 +21,9 @@ struct DeformationOptions {
   int exponent = 3;              // m of cos^m alpha (1, 3 or 5)
   // A border node takes deposit only up to the room the body leaves above it (its underside
   // less d tan(repose)); the rest goes to border nodes with room (docs/model.md, "Deposit
-  // no higher than the room"). Off: the paper's rule, which lets one step fill a node past it.
-  bool depositionRoomCap = false;
+  // no higher than the room"). Off: the paper's rule, which lets one step fill a node past
+  // it, so the drawbar pull grows with dt.
+  bool depositionRoomCap = true;
   bool erosion = true;           // eqs (12)-(13): slopes relax to the angle of repose
   int erosionMaxIterations = 50; // passes per step; what is left carries over
   double erosionTolerance = 0.01;  // converged when no excess exceeds this fraction of dz_limit

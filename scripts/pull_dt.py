@@ -60,7 +60,8 @@ def main():
         out = []
         print("\n| paper's rule, one switch changed | pull at dt 1e-2 s [N] | pull at dt 1e-3 s [N] |\n|---|---|---|")
         for name, change in changes:
-            p = [pull(args.scm, args.out, name.replace(" ", "-") + f"-dt{dt:g}", dt, change)[0]["drawbar_pull"]
+            p = [pull(args.scm, args.out, name.replace(" ", "-") + f"-dt{dt:g}", dt,
+                      {**change, "deposition_room_cap": False})[0]["drawbar_pull"]
                  for dt in (1e-2, 1e-3)]
             out.append({"change": name, "pull_dt_1e-2_N": p[0], "pull_dt_1e-3_N": p[1]})
             print(f"| {name} | {p[0]:.2f} | {p[1]:.2f} |")

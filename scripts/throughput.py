@@ -21,6 +21,11 @@ with this one's and prints the before/after table from the same minutes.
 
   python3 scripts/throughput.py --scm build/scm --against ../scm-before/build/scm --repeat 5 --out out/ab
 
+--against-options JSON makes 'before' the same scenes with these options changed (run by
+--against, or by --scm itself without it): the cost of one switch, interleaved the same way.
+
+  python3 scripts/throughput.py --against-options '{"deposition_room_cap": false}' --repeat 5 --out out/cap
+
 A scene is NAME or NAME:SECONDS (the run shortened to that simulated time, its steady
 window from 60 % of it); names are files in datasets/scenes/.
 """
@@ -41,7 +46,7 @@ DEFAULT_SCENES = [
 STAGES = ["pose", "footprint", "contact", "displacement", "deposition", "erosion", "output"]
 
 
-def scene_copy(name, seconds, folder):
+def scene_copy(name, seconds, folder, options=None, tag=""):
     path = os.path.join(ROOT, "datasets", "scenes", name + ".json")
     s = json.load(open(path))
     s["soil"] = os.path.normpath(os.path.join(os.path.dirname(path), s["soil"]))
@@ -56,7 +61,9 @@ def scene_copy(name, seconds, folder):
     out = s.setdefault("outputs", {})
     out["vdb"] = False
     out["png"] = False
-    dst = os.path.join(folder, f"{name}-{seconds}.json")
+    if options:
+        s.setdefault("options", {}).update(options)
+    dst = os.path.join(folder, f"{name}-{seconds}{tag}.json")
     json.dump(s, open(dst, "w"))
     return dst
 
@@ -119,21 +126,29 @@ def main():
     ap.add_argument("--scenes", nargs="*", default=DEFAULT_SCENES)
     ap.add_argument("--compare")
     ap.add_argument("--against", help="an older scm binary, run interleaved with --scm (label 'before')")
+    ap.add_argument("--against-options", metavar="JSON",
+                    help="'before' is the scenes with these options (e.g. '{\"deposition_room_cap\": false}'), "
+                         "run by --against or by --scm itself: the cost of a switch")
     ap.add_argument("--repeat", type=int, default=1, help="runs per case; the fastest is kept")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    before_options = json.loads(a.against_options) if a.against_options else None
+    if before_options is not None and not a.against:
+        a.against = a.scm
     binaries = [(a.label, a.scm)] + ([("before", a.against)] if a.against else [])
     runs = {}  # (label, scene, threads) -> rows
     with tempfile.TemporaryDirectory() as tmp:
         scenes = []
         for spec in a.scenes:
             name, _, sec = spec.partition(":")
-            scenes.append((spec, scene_copy(name, float(sec) if sec else None, tmp)))
+            seconds = float(sec) if sec else None
+            scenes.append((spec, {a.label: scene_copy(name, seconds, tmp),
+                                  "before": scene_copy(name, seconds, tmp, before_options, "-before")}))
         for rep in range(max(1, a.repeat)):
             for spec, scene in scenes:
                 for n in [int(x) for x in a.threads.split(",")]:
                     for label, scm in binaries:
-                        r = run(scm, scene, n, tmp)
+                        r = run(scm, scene[label], n, tmp)
                         runs.setdefault((label, spec, n), []).append(r)
                         print(f"[{rep + 1}/{a.repeat}] {label} {spec} threads {n}: {r['us_per_step']:.1f} us/step, "
                               f"RTF {r['real_time_factor']:.3g}", file=sys.stderr)

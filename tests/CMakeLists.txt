@@ -55,7 +55,7 @@ add_test(NAME long.convergence
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence_check.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(long.convergence PROPERTIES LABELS long TIMEOUT 3600)
-# The speed/accuracy trade's generator (scripts/tradeoffs.py, ~1 minute), into the build folder.
+# The speed/accuracy trade's generator (scripts/tradeoffs.py, ~4 minutes), into the build folder.
 add_test(NAME long.tradeoffs
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/tradeoffs.py --scm $<TARGET_FILE:scm_cli>
           --out ${CMAKE_CURRENT_BINARY_DIR}/tradeoffs --doc ${CMAKE_CURRENT_BINARY_DIR}/tradeoffs/tradeoffs.md)
