@@ -1,8 +1,10 @@
 #include "apps/run_scene.hpp"
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <numbers>
 
 #include "apps/progress.hpp"
 #include "apps/references.hpp"
@@ -124,11 +127,82 @@ void runBevameterScene(SceneRun& run) {
         100 * e.get<double>());
 }
 
+// wheel_rig with rig.slip_angles: one rig run per slip angle (in parallel) at the one slip;
+// steer_sweep.csv and the summary's "steer_sweep", each case's terrain.
+void runSteerScene(SceneRun& run) {
+  auto& [scenePath, out, scene, opt, timing, summary, runPeak] = run;
+  std::FILE* const report = opt.report;
+  const scm::io::WheelRigScene& rs = scene.wheelRig();
+  Progress bar("steering sweep", opt.progress);
+  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps};
+  std::vector<double> angles = rs.slipAngles;
+  std::sort(angles.begin(), angles.end());
+  std::vector<scm::SweepPoint> points(angles.size());
+  std::vector<nlohmann::json> terrains(angles.size());
+  std::mutex shared;
+  std::uint64_t touchedNodes = 0, terrainBytes = 0;
+  std::atomic<std::size_t> stepsDone{0};
+  const std::size_t totalSteps = angles.size() * std::size_t(std::max(rs.steps, 0));
+  tbb::parallel_for(std::size_t(0), angles.size(), [&](std::size_t c) {
+    scm::RigSpec rig = rs.rig;
+    rig.slipAngle = angles[c];
+    auto done = [&](std::size_t, double, const scm::World& world) {
+      char tag[40];
+      std::snprintf(tag, sizeof tag, "slip_angle%+.4f", angles[c]);
+      nlohmann::json t = {{"slip_angle", angles[c]}};
+      std::lock_guard<std::mutex> lock(shared);
+      timing.steps += world.steps;
+      timing.simulatedSeconds += world.time;
+      timing.stages += world.timing;
+      runPeak = std::max(runPeak, peakRssBytes());
+      touchedNodes += world.terrain.touchedNodes();
+      terrainBytes += world.terrain.memoryBytes();
+      const scm::StageClock clock(timing.stages.output);
+      if (scene.vdb) {
+        scm::io::TerrainVdbOptions o;
+        o.levelSet = scene.levelSet;
+        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
+                                 world.terrain, o);
+        t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
+      }
+      if (scene.png) {
+        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
+                                 world.terrain);
+        t["png"] = "terrain_" + std::string(tag) + ".png";
+      }
+      terrains[c] = t;
+    };
+    points[c] = scm::runSlipSweep(scene.model, wheel, rig, rs.slips, rs.dt, rs.steps, rs.steadyFrom, {}, done)[0];
+    stepsDone += std::size_t(std::max(rs.steps, 0));
+    std::lock_guard<std::mutex> lock(shared);
+    bar(stepsDone.load(), totalSteps);
+  });
+  bar.finish();
+  const double W = rs.rig.mass * rs.rig.gravity;  // [N]
+  {
+    const scm::StageClock clock(timing.stages.output);
+    summary = scm::io::writeSteerOutputs(out, scene, points);
+  }
+  summary["terrains"] = terrains;
+  summary["terrain"] = {
+      {"touched_nodes", touchedNodes},
+      {"bytes", terrainBytes},
+      {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
+      {"cases", angles.size()}};
+  say(report, "%-16s %14s %18s %14s %12s\n", "slip angle [deg]", "lateral [N]", "aligning [N m]", "sinkage [mm]",
+      "pull [N]");
+  for (const auto& p : points)
+    say(report, "%-16.2f %14.3f %18.4f %14.3f %12.3f\n", p.slipAngle * 180.0 / std::numbers::pi, p.lateralForce,
+        p.aligningMoment, 1e3 * p.sinkage, p.drawbarPull);
+  warnUntrustedCases(scenePath, scene, points, W);
+}
+
 // wheel_rig: one rig run per slip (in parallel), the sweep's table, series and terrains.
 void runRigScene(SceneRun& run) {
   auto& [scenePath, out, scene, opt, timing, summary, runPeak] = run;
   std::FILE* const report = opt.report;
   const scm::io::WheelRigScene& rs = scene.wheelRig();
+  if (!rs.slipAngles.empty()) return runSteerScene(run);
   Progress bar("slip sweep", opt.progress);
   scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps};
   // Each case's deformed terrain, written as its case ends (cases run in parallel).

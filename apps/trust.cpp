@@ -10,7 +10,11 @@ int warnUntrustedCases(const std::string& file, const io::SceneSpec& scene, cons
   int count = 0;
   const double window = double(scene.wheelRig().steps) * scene.wheelRig().dt - scene.wheelRig().steadyFrom;  // [s]
   auto warn = [&](const SweepPoint& p, const char* what) {
-    std::fprintf(stderr, "scm: warning: %s: slip %.3f: %s\n", file.c_str(), p.slip, what);
+    if (scene.wheelRig().slipAngles.empty())
+      std::fprintf(stderr, "scm: warning: %s: slip %.3f: %s\n", file.c_str(), p.slip, what);
+    else
+      std::fprintf(stderr, "scm: warning: %s: slip %.3f, slip angle %.4f rad: %s\n", file.c_str(), p.slip,
+                   p.slipAngle, what);
     ++count;
   };
   // On a DEM the window is a route, not a steady state: its force, sinkage and pull follow the

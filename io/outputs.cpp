@@ -283,6 +283,39 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
   return out;
 }
 
+nlohmann::json writeSteerOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep) {
+  std::ostringstream table;
+  table << "slip_angle_rad,lateral_force_N,aligning_moment_Nm,sinkage_m,drawbar_pull_N,torque_Nm,vertical_force_N,"
+           "vertical_force_min_N,vertical_force_max_N,contact_lost_share,sinkage_trend_m_per_s,slip\n";
+  nlohmann::json list = nlohmann::json::array();
+  for (const SweepPoint& p : sweep) {
+    table << num(p.slipAngle) << ',' << num(p.lateralForce) << ',' << num(p.aligningMoment) << ',' << num(p.sinkage)
+          << ',' << num(p.drawbarPull) << ',' << num(p.torque) << ',' << num(p.verticalForce) << ','
+          << num(p.verticalForceMin) << ',' << num(p.verticalForceMax) << ',' << num(p.contactLostShare) << ','
+          << num(p.sinkageTrend) << ',' << num(p.slip) << '\n';
+    list.push_back({{"slip_angle", p.slipAngle},
+                    {"lateral_force", p.lateralForce},
+                    {"aligning_moment", p.aligningMoment},
+                    {"sinkage", p.sinkage},
+                    {"drawbar_pull", p.drawbarPull},
+                    {"torque", p.torque},
+                    {"vertical_force", p.verticalForce},
+                    {"vertical_force_min", p.verticalForceMin},
+                    {"vertical_force_max", p.verticalForceMax},
+                    {"contact_lost_share", p.contactLostShare},
+                    {"sinkage_trend", p.sinkageTrend},
+                    {"slip", p.slip}});
+  }
+  writeFileAtomic(dir, "steer_sweep.csv", table.str());
+  const WheelRigScene& rs = scene.wheelRig();
+  return {{"scenario", "wheel_rig"},
+          {"steer_sweep", list},
+          {"slip", rs.slips.at(0)},
+          {"load", rs.rig.mass * rs.rig.gravity},
+          {"steady_from", rs.steadyFrom},
+          {"files", {{"steer_sweep", "steer_sweep.csv"}}}};
+}
+
 nlohmann::json erosionSummary(const ErosionState::Totals& t) {
   const double n = t.steps > 0 ? double(t.steps) : 1.0;
   return {{"steps", t.steps},

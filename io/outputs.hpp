@@ -35,6 +35,10 @@ nlohmann::json writePrescribedOutputs(const std::string& dir, const SceneSpec& s
 nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep,
                                const std::vector<double>& bekkerBstar);
 
+// A steering sweep (rig.slip_angles): steer_sweep.csv, one row per slip angle in increasing
+// order; returns the summary (not yet written) with "steer_sweep".
+nlohmann::json writeSteerOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep);
+
 // summary.json's "timing": steps, wall and simulated seconds, real-time factor and the
 // seconds per stage (engine/timing.hpp).
 nlohmann::json timingSummary(const RunTiming& t);

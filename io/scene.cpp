@@ -349,6 +349,26 @@ void readRig(const JsonNode& n, const RigWheelFacts& facts, WheelRigScene& s) {
   for (std::size_t i = 0; i < s.slips.size(); ++i)
     if (!(s.slips[i] >= -1.0 && s.slips[i] < 1.0))
       throwInput(n.file, n.field("slips") + "[" + std::to_string(i) + "]", formatValue(s.slips[i]), "slip must be in [-1, 1)");
+  // Slip angle [rad] (the wheel's heading against its travel, +z), one, or a steering sweep.
+  auto angle = [&](const std::string& field, double a) {
+    if (!(std::abs(a) < 0.5 * std::numbers::pi))
+      throwInput(n.file, field, formatValue(a), "a slip angle is in radians, in (-pi/2, pi/2)");
+    return a;
+  };
+  r.slipAngle = angle(n.field("slip_angle"), n.number("slip_angle", 0.0));
+  if (n.has("slip_angles")) {
+    if (n.has("slip_angle"))
+      throwInput(n.file, n.field("slip_angle"), formatValue(r.slipAngle), "give slip_angle or slip_angles, not both");
+    s.slipAngles = n.numbers("slip_angles", 1, 1000);
+    for (std::size_t i = 0; i < s.slipAngles.size(); ++i)
+      angle(n.field("slip_angles") + "[" + std::to_string(i) + "]", s.slipAngles[i]);
+    if (s.slips.size() != 1)
+      throwInput(n.file, n.field("slips"), std::to_string(s.slips.size()) + " slips",
+                 "a steering sweep (rig.slip_angles) runs at one slip: give rig.slip");
+    if (r.wheelOffsets.size() != 1)
+      throwInput(n.file, n.field("wheels"), std::to_string(r.wheelOffsets.size()) + " wheels",
+                 "a steering sweep (rig.slip_angles) runs one wheel");
+  }
   s.steadyFrom = n.number("steady_from", 0.75 * s.dt * s.steps);
   const double end = s.dt * s.steps;  // [s]
   if (!(s.steadyFrom >= 0.0 && s.steadyFrom < end - 0.5 * s.dt))

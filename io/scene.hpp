@@ -48,6 +48,8 @@ struct WheelRigScene {
   int steps = 0;
   RigSpec rig;
   std::vector<double> slips;  // one rig run per slip
+  // A steering sweep: one rig run per slip angle [rad] at the one slip (empty: a slip sweep).
+  std::vector<double> slipAngles;
   double steadyFrom = 0.0;    // [s] start of the steady window
   double wheelWidth = 0.0;    // [m] for the Bekker reference in the summary
   int seriesEvery = 1;        // rig_series.csv: every n-th step

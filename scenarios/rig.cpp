@@ -36,7 +36,11 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
   if (nw == 0 || w.bodies.size() != nw) throw std::invalid_argument("rig: one body per wheel offset");
   if (!(rig.mass > 0 && rig.gravity > 0 && rig.radius > 0 && rig.zeta >= 0 && dt > 0))
     throw std::invalid_argument("rig: mass, gravity, radius and dt must be > 0, zeta >= 0");
-  omega_ = drivenWheelOmega(rig.radius, rig.speed, rig.slip);
+  if (!(std::abs(rig.slipAngle) < 0.5 * std::numbers::pi)) throw std::invalid_argument("rig: slip angle must be in (-pi/2, pi/2)");
+  // The slip is the wheel's own: along its heading it travels at v cos(slip angle).
+  omega_ = drivenWheelOmega(rig.radius, rig.speed * std::cos(rig.slipAngle), rig.slip);
+  heading_ = Eigen::Quaterniond(Eigen::AngleAxisd(rig.slipAngle, Eigen::Vector3d::UnitZ()));
+  axle_ = heading_ * Eigen::Vector3d::UnitY();
   // Each axle starts startZ above the undisturbed surface under it (on a DEM the wheels of a
   // rover stand at different heights).
   z_.resize(nw);
@@ -135,9 +139,9 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
       Pose pose;
       pose.position = Eigen::Vector3d(rig_.startX + rig_.speed * t + rig_.wheelOffsets[k].x(), rig_.wheelOffsets[k].y(), z_[k]);
       spin_[k] = Eigen::Quaterniond(Eigen::AngleAxisd(omega_ * dt, Eigen::Vector3d::UnitY())) * spin_[k];
-      pose.orientation = spin_[k];
+      pose.orientation = heading_ * spin_[k];
       w_.bodies[k].setPose(pose);
-      w_.bodies[k].setTwist({Eigen::Vector3d(rig_.speed, 0, vz_[k]), Eigen::Vector3d(0, omega_, 0)});
+      w_.bodies[k].setTwist({Eigen::Vector3d(rig_.speed, 0, vz_[k]), omega_ * axle_});
     }
   }
   scm::step(m_, w_, dt);
@@ -161,15 +165,18 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
   for (std::size_t k = 0; k < nw; ++k) {
     const BodyContact& c = w_.contacts[k];
     const double Fz = c.contact.total.force.z();
+    const double axleMoment = c.contact.total.moment.dot(axle_);  // about the wheel's own axle
     s.drawbarPull += c.contact.total.force.x();
-    s.torque -= c.contact.total.moment.y();
+    s.torque -= axleMoment;
     s.verticalForce += Fz;
     s.sinkage = std::max(s.sinkage, c.maxSinkage);
-    soilTorque += c.contact.total.moment.y();
+    s.lateralForce += c.contact.total.force.dot(axle_);
+    s.aligningMoment += c.contact.total.moment.z();
+    soilTorque += axleMoment;
     if (perWheel) {
       const Eigen::Vector3d axle = w_.bodies[k].pose().position;
       const double met = laneHeight(m_, w_, axle.x() + rig_.radius, axle.y(), 0.5 * rig_.width);
-      (*perWheel)[k] = {c.contact.total.force.x(), -c.contact.total.moment.y(), Fz, c.maxSinkage,
+      (*perWheel)[k] = {c.contact.total.force.x(), -axleMoment, Fz, c.maxSinkage,
                         -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x()), met,
                         met - (axle.z() - rig_.radius), c.bstar};
     }
@@ -182,7 +189,7 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
     const double D = double(nw) * rig_.radius * rig_.radius * m_.bodies[0].mu() * std::max(W, 1e-9) / m_.bodies[0].vEps();
     omega_ += (drive + soilTorque) / (double(nw) * rig_.inertia / dt + D);
   }
-  s.slip = omega_ > 0 ? 1.0 - rig_.speed / (omega_ * rig_.radius) : -1.0;
+  s.slip = omega_ > 0 ? 1.0 - rig_.speed * std::cos(rig_.slipAngle) / (omega_ * rig_.radius) : -1.0;
   return s;
 }
 

@@ -27,7 +27,11 @@ struct RigSpec {
   double radius = 0.15;       // wheel radius [m]
   double width = 0.1;         // wheel width [m] (the lane whose surface a wheel meets)
   double speed = 0.1;         // forward carriage speed [m/s]
-  double slip = 0.0;          // s = 1 - v / (omega r), in [-1, 1)
+  double slip = 0.0;          // s = 1 - v cos(slip angle) / (omega r), in [-1, 1)
+  // Slip angle [rad]: from the carriage's direction of travel (+x) to the wheel's heading,
+  // counter-clockwise seen from above (about +z); the wheel spins about its own axle, turned
+  // by it. 0: the wheel rolls straight ahead. In (-pi/2, pi/2).
+  double slipAngle = 0.0;
   double rampTime = 0.5;      // load ramp [s]
   double zeta = 1.0;          // damping ratio of the vertical motion
   double startX = 0.0;        // axle x at t = 0 [m]
@@ -49,6 +53,11 @@ struct RigSample {
   double verticalForce = 0.0; // soil force on the wheel along +z [N]
   double sinkage = 0.0;       // largest sinkage below the undisturbed surface [m]
   double slip = 0.0;
+  // At a slip angle (RigSpec::slipAngle): the soil force along the wheel's axle, horizontal,
+  // toward its left (+y of the wheel) [N], and the soil moment about the vertical through
+  // the axle's centre (+z) [N m]: the lateral force and the self-aligning moment.
+  double lateralForce = 0.0;
+  double aligningMoment = 0.0;
 };
 
 // Per wheel, per step (multi-wheel rigs).
@@ -102,7 +111,9 @@ class RigRun {
   void slide(std::size_t k, double Fz, double W, const BodyContact& c, double mass);
   std::vector<double> z_, vz_;  // [m], [m/s]
   std::vector<kernels::VerticalResponse> response_;  // per wheel: the next step's force against its move
-  std::vector<Eigen::Quaterniond> spin_;
+  std::vector<Eigen::Quaterniond> spin_;  // each wheel's turn about its axle (body y)
+  Eigen::Quaterniond heading_;             // the slip angle's turn about +z
+  Eigen::Vector3d axle_;                   // the wheels' axle direction, world
 };
 
 // Runs the rig for `steps` steps (a RigRun from the world's current state); perWheel, if

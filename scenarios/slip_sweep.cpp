@@ -35,6 +35,7 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
     r.slip = sorted[c];
     SweepPoint& p = out[c];
     p.slip = r.slip;
+    p.slipAngle = r.slipAngle;
     p.wheels.assign(rig.wheelOffsets.size(), {});
     RigRun run(mw, w, r, dt);
     std::vector<RigWheelSample> wheels;
@@ -67,6 +68,8 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
       p.torque += s.torque;
       p.sinkage += s.sinkage;
       p.verticalForce += s.verticalForce;
+      p.lateralForce += s.lateralForce;
+      p.aligningMoment += s.aligningMoment;
       p.drawbarPullMin = std::min(p.drawbarPullMin, s.drawbarPull);
       p.drawbarPullMax = std::max(p.drawbarPullMax, s.drawbarPull);
       p.torqueMin = std::min(p.torqueMin, s.torque);
@@ -96,6 +99,8 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
       p.torque /= n;
       p.sinkage /= n;
       p.verticalForce /= n;
+      p.lateralForce /= n;
+      p.aligningMoment /= n;
       if (rig.spin != RigSpin::Prescribed) p.slip = measuredSlip / n;  // the slip the wheel found
     }
   });

@@ -16,6 +16,9 @@ struct SweepPoint {
   double torque = 0.0, torqueMin = 0.0, torqueMax = 0.0;                 // [N m]
   double sinkage = 0.0, sinkageMin = 0.0, sinkageMax = 0.0;              // [m]
   double verticalForce = 0.0, verticalForceMin = 0.0, verticalForceMax = 0.0;  // all wheels together [N]
+  double slipAngle = 0.0;       // the rig's slip angle [rad]
+  double lateralForce = 0.0;    // mean soil force along the wheels' axle [N] (RigSample)
+  double aligningMoment = 0.0;  // mean soil moment about the vertical through the axles [N m]
   // Whether the window can be trusted: the share of its steps in which some wheel had no
   // vertical force (bouncing that a mean would hide), and the sinkage's trend (least-squares
   // slope over the window [m/s]: a wheel still sinking or rising is not steady).

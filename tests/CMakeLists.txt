@@ -30,6 +30,9 @@ add_test(NAME cli.wheel_rig_contract
 add_test(NAME cli.rover_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/rover_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.steering_contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/steering_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli.throughput_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/throughput_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
@@ -40,7 +43,8 @@ add_test(NAME cli.trust_warnings
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/trust_warnings.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.bad_inputs cli.bad_inputs_table cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
-  cli.wheel_rig_contract cli.rover_contract cli.throughput_contract cli.trust_warnings cli.extremes PROPERTIES TIMEOUT 600)
+  cli.wheel_rig_contract cli.rover_contract cli.steering_contract cli.throughput_contract cli.trust_warnings cli.extremes
+  PROPERTIES TIMEOUT 600)
 
 # The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with
 # `ctest --test-dir build -L long`). About 2 and 15 minutes on 2 cores.

@@ -180,6 +180,7 @@ def build():
             (RIG, "rig.mass", [0, -10]), (RIG, "rig.radius", [0, -0.1]), (RIG, "rig.speed", [0, -0.1]),
             (RIG, "rig.slip", [1.0, -1.5, 7]), (RIG, "rig.zeta", [-1]), (RIG, "rig.ramp_time", [0, -1]),
             (RIG, "rig.steady_from", [10, -1]), (RIG, "rig.gravity", [0, -9.81]),
+            (RIG, "rig.slip_angle", [1.6, -2, 90]),
             (RIG, "bodies.0.mesh.segments", [2, 0, 1 << 21]), (RIG, "bodies.0.mesh.width_segments", [0, 1 << 17]),
             (BEV, "bevameter.max_sinkage", [0, -0.1, 1e6]), (BEV, "bevameter.sinkage_step", [0, 1]),
             (BEV, "bevameter.diameters.0", [0, -0.15]), (BEV, "bevameter.resolutions.0", [0, 1e-5])]:
@@ -188,6 +189,11 @@ def build():
             label = re.sub(r"\[\d+\]$", "", re.sub(r"\.(\d+)", r"[\1]", p))  # the field, any index after it
             case("numeric ranges", base["scenario"] + "_" + p.replace(".", "_") + "_" + str(v), with_(base, p, v),
                  ["'" + label])
+    case("numeric ranges", "rig_slip_angles_out_of_range", with_(RIG, "rig.slip_angles", [0, 1.6]),
+         ["'rig.slip_angles[1]'", "1.6", "radians"])
+    case("numeric ranges", "rig_slip_angles_two_slips",
+         with_(with_(with_(RIG, "rig.slip", DELETE), "rig.slips", [0.1, 0.2]), "rig.slip_angles", [0, 0.1]),
+         ["'rig.slips'", "one slip"])
     case("numeric ranges", "press_dt_1e308", with_(PRESS, "dt", 1e308), ["body 'b' at t = 0 s", "21 m range"])
     case("numeric ranges", "press_spacing_1e-9", with_(PRESS, "terrain.spacing", 1e-9),
          ["'bodies[0].mesh.diameter'", "meshed every 1e-09 m, the terrain spacing"])

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The steering sweep's contract (issue 12): summary.json "steer_sweep", a list of
+# {slip_angle [rad], lateral_force [N], aligning_moment [N m], sinkage [m]} in increasing slip
+# angle, and steer_sweep.csv; the same numbers on 1 and on 2 threads.
+# Usage: steering_contract.sh SCM_BINARY SOURCE_DIR WORK_DIR
+set -eu
+scm="$1"; src="$2"; work="$3/steering_contract"
+rm -rf "$work"
+"$scm" run "$src/datasets/scenes/wheel-steering-sweep.json" --out "$work/t1" --threads 1 --no-plot >/dev/null
+"$scm" run "$src/datasets/scenes/wheel-steering-sweep.json" --out "$work/t2" --threads 2 --no-plot >/dev/null
+cmp "$work/t1/steer_sweep.csv" "$work/t2/steer_sweep.csv"
+python3 - "$work/t2/summary.json" <<'PY'
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+rows = s["steer_sweep"]
+assert len(rows) >= 3, rows
+for r in rows:
+    for k in ("slip_angle", "lateral_force", "aligning_moment", "sinkage"):
+        assert k in r and math.isfinite(r[k]), (k, r)
+angles = [r["slip_angle"] for r in rows]
+assert angles == sorted(angles) and len(set(angles)) == len(angles), angles
+# The soil pushes a wheel that slides sideways back: the lateral force takes the slip angle's sign.
+for r in rows:
+    if abs(r["slip_angle"]) > 0.05:
+        assert r["lateral_force"] * r["slip_angle"] > 0, r
+    assert r["sinkage"] > 0, r
+print("steering contract ok:", [(round(r["slip_angle"], 4), round(r["lateral_force"], 2)) for r in rows])
+PY
+echo "1 passed, 0 failed"
