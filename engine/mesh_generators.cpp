@@ -130,6 +130,35 @@ TriangleMesh makeProbe(double diameter, double height, int rimSegments, double i
   return m;
 }
 
+TriangleMesh makeHemisphere(double radius, int segments, int rings) {
+  require(radius > 0, "hemisphere: radius must be > 0");
+  require(segments >= 3 && rings >= 1, "hemisphere: segments must be >= 3 and rings >= 1");
+  TriangleMesh m;
+  const std::uint32_t bottom = addVertex(m, 0, 0, 0);
+  const Eigen::Vector3d centre(0, 0, radius);
+  std::vector<std::uint32_t> inner;
+  for (int k = 1; k <= rings; ++k) {
+    const double polar = 0.5 * std::numbers::pi * k / rings;  // from the lowest point
+    std::vector<std::uint32_t> outer = ring(m, radius * std::sin(polar), segments, radius * (1.0 - std::cos(polar)));
+    for (int s = 0; s < segments; ++s) {
+      const std::size_t a = std::size_t(s), b = std::size_t((s + 1) % segments);
+      const Eigen::Vector3d mid = (m.vertices[outer[a]] + m.vertices[outer[b]]) / 2.0;
+      if (inner.empty()) {
+        addTriangle(m, bottom, outer[a], outer[b], mid - centre);
+      } else {
+        const Eigen::Vector3d quad = (mid + (m.vertices[inner[a]] + m.vertices[inner[b]]) / 2.0) / 2.0;
+        addTriangle(m, inner[a], outer[a], outer[b], quad - centre);
+        addTriangle(m, inner[a], outer[b], inner[b], quad - centre);
+      }
+    }
+    inner = std::move(outer);
+  }
+  const std::uint32_t top = addVertex(m, 0, 0, radius);  // the equator's disc
+  for (int s = 0; s < segments; ++s)
+    addTriangle(m, top, inner[std::size_t(s)], inner[std::size_t((s + 1) % segments)], Eigen::Vector3d(0, 0, 1));
+  return m;
+}
+
 TriangleMesh makePlate(double lx, double ly, double height, double spacing) {
   require(lx > 0 && ly > 0 && height > 0 && spacing > 0, "plate: sizes and spacing must be > 0");
   TriangleMesh m;

@@ -12,6 +12,11 @@ TriangleMesh makeProbe(double diameter, double height, int rimSegments, double i
 // Rectangular plate lx x ly (x, y), bottom at z = 0 meshed at <= spacing, top at z = height.
 TriangleMesh makePlate(double lx, double ly, double height, double spacing);
 
+// Hemispherical foot of the given radius [m]: its lowest point at the origin, the dome up to
+// its equator at z = radius, closed there by a flat disc. `segments` around, `rings` from the
+// bottom to the equator.
+TriangleMesh makeHemisphere(double radius, int segments, int rings);
+
 // Cylindrical wheel rolling along x: axis along y through the origin.
 TriangleMesh makeWheel(double radius, double width, int segments, int widthSegments);
 

@@ -75,7 +75,7 @@ void checkTriangles(const JsonNode& n, const std::string& field, double triangle
 }
 
 TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string>& warnings, bool force) {
-  const std::string type = n.choice("type", {"probe", "plate", "wheel", "grouser_wheel", "file"}, "");
+  const std::string type = n.choice("type", {"probe", "plate", "hemisphere", "wheel", "grouser_wheel", "file"}, "");
   TriangleMesh mesh;
   if (type == "probe") {
     const double dia = n.positive("diameter");
@@ -93,6 +93,12 @@ TriangleMesh readMesh(const JsonNode& n, double spacing, std::vector<std::string
       throwInput(n.file, n.field("size"), formatValue(std::max(size[0], size[1])),
                  "the plate meshed every " + formatValue(sp) + " m would have more than 2e7 triangles: use a coarser mesh");
     mesh = generated(n, [&] { return makePlate(size[0], size[1], n.positive("height", 0.05), sp); });
+  } else if (type == "hemisphere") {  // a foot: lowest point at the body's origin
+    const double r = n.positive("radius");
+    const int segs = n.integer("segments", 128, 3, 1 << 16);
+    const int rings = n.integer("rings", 32, 1, 1 << 16);
+    checkTriangles(n, n.has("segments") ? "segments" : "rings", 2.0 * segs * rings, "");
+    mesh = generated(n, [&] { return makeHemisphere(r, segs, rings); });
   } else if (type == "wheel" || type == "grouser_wheel") {
     const double r = n.positive("radius"), b = n.positive("width");
     const int segs = n.integer("segments", 360, 3, 1 << 20);

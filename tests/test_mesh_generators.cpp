@@ -89,6 +89,28 @@ TEST(MeshGenerators, ProbeIsClosedOutwardWithPolygonVolume) {
   }
 }
 
+TEST(MeshGenerators, HemisphereIsClosedOutwardWithSphereVolume) {
+  const double r = 0.04;
+  for (auto [segs, rings] : {std::pair{128, 32}, std::pair{16, 4}, std::pair{3, 1}}) {
+    TriangleMesh m = makeHemisphere(r, segs, rings);
+    const EdgeStats e = edgeStats(m);
+    EXPECT_EQ(e.notTwo, 0u) << segs << " x " << rings;
+    EXPECT_EQ(e.badDirected, 0u) << segs << " x " << rings;
+    EXPECT_EQ(inwardFaces(m, {0, 0, 0.6 * r}), 0u) << segs << " x " << rings;
+    EXPECT_EQ(std::int64_t(m.vertices.size()) - std::int64_t(e.edges) + std::int64_t(m.triangles.size()), 2);
+    // Inscribed in the hemisphere, so below its volume 2/3 pi r^3; fine meshes close to it.
+    const double V = signedVolume(m), Vsphere = 2.0 / 3.0 * kPi * r * r * r;
+    EXPECT_GT(V, 0.0);
+    EXPECT_LT(V, Vsphere);
+    if (segs >= 128) {
+      EXPECT_NEAR(V / Vsphere, 1.0, 2e-3);
+    }
+    EXPECT_NEAR(m.lower().z(), 0.0, 1e-15);  // the lowest point at the origin
+    EXPECT_NEAR(m.upper().z(), r, 1e-15);
+    EXPECT_EQ(validateMesh(m, "hemisphere"), 0u);
+  }
+}
+
 TEST(MeshGenerators, ProbeBottomMeshedAtInteriorSpacing) {
   // Rings every <= spacing: the bottom has enough vertices for the columns method.
   const double D = 0.15, spacing = 0.005;
