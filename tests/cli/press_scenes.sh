@@ -23,7 +23,9 @@ for r in rows:
 assert s["non_finite_node_forces"] == 0, name
 for b in s["bodies"]:
     assert b["max_sinkage"] > 0 and b["displaced_volume"] > 0, (name, b)
-    assert b["final_force"][2] > 0, (name, b)
+    # Each body carries load at some step (a foot that ends its gait in the air carries none at the end).
+    assert b["final_force"][2] >= 0, (name, b)
+    assert max(float(r["fz_N"]) for r in rows if r["body"] == b["name"]) > 0, (name, b)
 t = s["terrain"]
 assert t["touched_nodes"] > 0
 v = s["volume"]
