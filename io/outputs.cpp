@@ -293,7 +293,17 @@ nlohmann::json writeSteerOutputs(const std::string& dir, const SceneSpec& scene,
           << ',' << num(p.drawbarPull) << ',' << num(p.torque) << ',' << num(p.verticalForce) << ','
           << num(p.verticalForceMin) << ',' << num(p.verticalForceMax) << ',' << num(p.contactLostShare) << ','
           << num(p.sinkageTrend) << ',' << num(p.slip) << '\n';
-    list.push_back({{"slip_angle", p.slipAngle},
+    nlohmann::json wheels = nlohmann::json::array();
+    for (std::size_t k = 0; k < p.wheels.size(); ++k) {
+      const RigWheelSample& w = p.wheels[k];
+      wheels.push_back({{"x_offset", scene.wheelRig().rig.wheelOffsets[k].x()},
+                        {"y_offset", scene.wheelRig().rig.wheelOffsets[k].y()},
+                        {"lateral_force", w.lateralForce}, {"aligning_moment", w.aligningMoment},
+                        {"drawbar_pull", w.drawbarPull}, {"vertical_force", w.verticalForce}, {"sinkage", w.sinkage},
+                        {"sinkage_below_met_surface", w.sinkageBelowMet}});
+    }
+    list.push_back({{"wheels", wheels},
+                    {"slip_angle", p.slipAngle},
                     {"lateral_force", p.lateralForce},
                     {"aligning_moment", p.aligningMoment},
                     {"sinkage", p.sinkage},

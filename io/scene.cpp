@@ -371,9 +371,6 @@ void readRig(const JsonNode& n, const RigWheelFacts& facts, WheelRigScene& s) {
     if (s.slips.size() != 1)
       throwInput(n.file, n.field("slips"), std::to_string(s.slips.size()) + " slips",
                  "a steering sweep (rig.slip_angles) runs at one slip: give rig.slip");
-    if (r.wheelOffsets.size() != 1)
-      throwInput(n.file, n.field("wheels"), std::to_string(r.wheelOffsets.size()) + " wheels",
-                 "a steering sweep (rig.slip_angles) runs one wheel");
   }
   s.steadyFrom = n.number("steady_from", 0.75 * s.dt * s.steps);
   const double end = s.dt * s.steps;  // [s]

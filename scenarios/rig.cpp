@@ -178,7 +178,8 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
       const double met = laneHeight(m_, w_, axle.x() + rig_.radius, axle.y(), 0.5 * rig_.width);
       (*perWheel)[k] = {c.contact.total.force.x(), -axleMoment, Fz, c.maxSinkage,
                         -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x()), met,
-                        met - (axle.z() - rig_.radius), c.bstar};
+                        met - (axle.z() - rig_.radius), c.bstar, c.contact.total.force.dot(axle_),
+                        c.contact.total.moment.z()};
     }
   }
   if (rig_.spin != RigSpin::Prescribed) {

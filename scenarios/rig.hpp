@@ -69,16 +69,19 @@ struct RigWheelSample {
   // lowest point below it [m]. In a rut this is the rut the wheels ahead left.
   double surfaceAhead = 0.0, sinkageBelowMet = 0.0;
   double bstar = 0.0;  // b* = 2A/U of its largest patch, eq (2) (0: no contact) [m]
+  double lateralForce = 0.0, aligningMoment = 0.0;  // as RigSample's, this wheel's [N], [N m]
 
   // Sums and scaling, for means over a window.
   RigWheelSample& operator+=(const RigWheelSample& o) {
     drawbarPull += o.drawbarPull, torque += o.torque, verticalForce += o.verticalForce, sinkage += o.sinkage;
     rolling += o.rolling, surfaceAhead += o.surfaceAhead, sinkageBelowMet += o.sinkageBelowMet, bstar += o.bstar;
+    lateralForce += o.lateralForce, aligningMoment += o.aligningMoment;
     return *this;
   }
   RigWheelSample& operator*=(double f) {
     drawbarPull *= f, torque *= f, verticalForce *= f, sinkage *= f;
     rolling *= f, surfaceAhead *= f, sinkageBelowMet *= f, bstar *= f;
+    lateralForce *= f, aligningMoment *= f;
     return *this;
   }
 };

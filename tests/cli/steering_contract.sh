@@ -26,4 +26,20 @@ for r in rows:
     assert r["sinkage"] > 0, r
 print("steering contract ok:", [(round(r["slip_angle"], 4), round(r["lateral_force"], 2)) for r in rows])
 PY
-echo "1 passed, 0 failed"
+# Inside a rut: two wheels in line, both turned; each wheel's own values in steer_sweep[].wheels.
+"$scm" run "$src/datasets/scenes/wheel-steering-rut.json" --out "$work/rut" --no-plot >/dev/null
+python3 - "$work/rut/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+for r in s["steer_sweep"]:
+    front, rear = r["wheels"]
+    assert front["x_offset"] > rear["x_offset"], r
+    # The rear wheel meets the front one's rut: shallower below the surface it meets.
+    assert rear["sinkage_below_met_surface"] < front["sinkage_below_met_surface"], r
+    if abs(r["slip_angle"]) > 0.05:
+        assert front["lateral_force"] * r["slip_angle"] > 0 and rear["lateral_force"] * r["slip_angle"] > 0, r
+    assert abs(front["lateral_force"] + rear["lateral_force"] - r["lateral_force"]) <= 1e-9 * (1 + abs(r["lateral_force"])), r
+print("steering in a rut ok:", [(round(r["slip_angle"], 4), [round(w["lateral_force"], 2) for w in r["wheels"]])
+                                for r in s["steer_sweep"]])
+PY
+echo "2 passed, 0 failed"
