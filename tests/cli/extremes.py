@@ -164,6 +164,8 @@ cases = [
     ("started_under_surface", rig(start_z=0.10), buried_force(0.05)),
     ("slip_-1", both(friction, rig(slip=-1.0)), 0.0),
     ("slip_0.99", both(friction, rig(slip=0.99)), 0.0),
+    ("slip_angle_-1.5rad", both(friction, rig(slip_angle=-1.5)), 0.0),  # the wheel almost sideways
+    ("slip_angle_1.5rad", both(friction, rig(slip_angle=1.5)), 0.0),
 ]
 if long_run:
     cases += [("grid_1mm", spacing(0.001), 0.0), ("dt_1e-5", dt(1e-5, 4.0), 0.0)]
