@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -127,6 +126,21 @@ void runBevameterScene(SceneRun& run) {
         100 * e.get<double>());
 }
 
+// A terrain as terrain_TAG.vdb / .png in out (as the scene asks), their names in t.
+void writeTerrainFiles(const std::string& out, const scm::io::SceneSpec& scene, const scm::HeightField& terrain,
+                      const std::string& tag, nlohmann::json& t) {
+  if (scene.vdb) {
+    scm::io::TerrainVdbOptions o;
+    o.levelSet = scene.levelSet;
+    scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, terrain, o);
+    t["vdb"] = "terrain_" + tag + ".vdb";
+  }
+  if (scene.png) {
+    scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, terrain);
+    t["png"] = "terrain_" + tag + ".png";
+  }
+}
+
 // wheel_rig with rig.slip_angles: one rig run per slip angle (in parallel) at the one slip;
 // steer_sweep.csv and the summary's "steer_sweep", each case's terrain.
 void runSteerScene(SceneRun& run) {
@@ -141,7 +155,7 @@ void runSteerScene(SceneRun& run) {
   std::vector<nlohmann::json> terrains(angles.size());
   std::mutex shared;
   std::uint64_t touchedNodes = 0, terrainBytes = 0;
-  std::atomic<std::size_t> stepsDone{0};
+  std::size_t stepsDone = 0;  // over the cases, under `shared`
   const std::size_t totalSteps = angles.size() * std::size_t(std::max(rs.steps, 0));
   tbb::parallel_for(std::size_t(0), angles.size(), [&](std::size_t c) {
     scm::RigSpec rig = rs.rig;
@@ -158,24 +172,13 @@ void runSteerScene(SceneRun& run) {
       touchedNodes += world.terrain.touchedNodes();
       terrainBytes += world.terrain.memoryBytes();
       const scm::StageClock clock(timing.stages.output);
-      if (scene.vdb) {
-        scm::io::TerrainVdbOptions o;
-        o.levelSet = scene.levelSet;
-        scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
-                                 world.terrain, o);
-        t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
-      }
-      if (scene.png) {
-        scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
-                                 world.terrain);
-        t["png"] = "terrain_" + std::string(tag) + ".png";
-      }
+      writeTerrainFiles(out, scene, world.terrain, tag, t);
       terrains[c] = t;
     };
     points[c] = scm::runSlipSweep(scene.model, wheel, rig, rs.slips, rs.dt, rs.steps, rs.steadyFrom, {}, done)[0];
-    stepsDone += std::size_t(std::max(rs.steps, 0));
     std::lock_guard<std::mutex> lock(shared);
-    bar(stepsDone.load(), totalSteps);
+    stepsDone += std::size_t(std::max(rs.steps, 0));
+    bar(stepsDone, totalSteps);
   });
   bar.finish();
   const double W = rs.rig.mass * rs.rig.gravity;  // [N]
@@ -235,18 +238,7 @@ void runRigScene(SceneRun& run) {
     touchedNodes += world.terrain.touchedNodes();
     terrainBytes += world.terrain.memoryBytes();
     const scm::StageClock clock(timing.stages.output);
-    if (scene.vdb) {
-      scm::io::TerrainVdbOptions o;
-      o.levelSet = scene.levelSet;
-      scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + std::string(tag) + ".vdb")).string(), scene.model,
-                               world.terrain, o);
-      t["vdb"] = "terrain_" + std::string(tag) + ".vdb";
-    }
-    if (scene.png) {
-      scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + std::string(tag) + ".png")).string(), scene.model,
-                               world.terrain);
-      t["png"] = "terrain_" + std::string(tag) + ".png";
-    }
+    writeTerrainFiles(out, scene, world.terrain, tag, t);
     terrains[c] = t;
   };
   std::vector<double> caseSlips = rs.slips;  // the sweep's case order
@@ -326,16 +318,7 @@ void runPrescribedScene(SceneRun& run) {
   auto snapshot = [&](const std::string& tag, double t) {
     const scm::StageClock clock(world.timing.output);
     nlohmann::json s = {{"time", t}};
-    if (scene.vdb) {
-      scm::io::TerrainVdbOptions o;
-      o.levelSet = scene.levelSet;
-      scm::io::writeTerrainVdb((fs::path(out) / ("terrain_" + tag + ".vdb")).string(), scene.model, world.terrain, o);
-      s["vdb"] = "terrain_" + tag + ".vdb";
-    }
-    if (scene.png) {
-      scm::io::writeTerrainPng((fs::path(out) / ("terrain_" + tag + ".png")).string(), scene.model, world.terrain);
-      s["png"] = "terrain_" + tag + ".png";
-    }
+    writeTerrainFiles(out, scene, world.terrain, tag, s);
     snapshots.push_back(s);
   };
   std::size_t nextSnapshot = 0;
