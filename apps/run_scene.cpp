@@ -148,7 +148,7 @@ void runSteerScene(SceneRun& run) {
   std::FILE* const report = opt.report;
   const scm::io::WheelRigScene& rs = scene.wheelRig();
   Progress bar("steering sweep", opt.progress);
-  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps};
+  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps, rs.wheel.muOfSoil};
   std::vector<double> angles = rs.slipAngles;
   std::sort(angles.begin(), angles.end());
   std::vector<scm::SweepPoint> points(angles.size());
@@ -207,7 +207,7 @@ void runRigScene(SceneRun& run) {
   const scm::io::WheelRigScene& rs = scene.wheelRig();
   if (!rs.slipAngles.empty()) return runSteerScene(run);
   Progress bar("slip sweep", opt.progress);
-  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps};
+  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps, rs.wheel.muOfSoil};
   // Each case's deformed terrain, written as its case ends (cases run in parallel).
   std::mutex written;
   std::vector<nlohmann::json> terrains(rs.slips.size());
@@ -243,11 +243,27 @@ void runRigScene(SceneRun& run) {
   };
   std::vector<double> caseSlips = rs.slips;  // the sweep's case order
   std::sort(caseSlips.begin(), caseSlips.end());
-  scm::io::RigSeriesWriter series(out, caseSlips, rs.seriesEvery);
+  const scm::SoilMap& soilMap = scene.model.soilMap;
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < soilMap.size(); ++k) labels.push_back(soilMap[k].label);
+  scm::io::RigSeriesWriter series(out, caseSlips, rs.seriesEvery, labels);
   std::vector<scm::StageTimes> seriesTime(caseSlips.size());  // per case: no shared sum across threads
+  // A soil map: per case and soil, the steps after the load's ramp with that soil under most
+  // of the footprint, their sinkage and vertical force, and the steps spanning two soils.
+  struct SoilTally {
+    std::size_t steps = 0, spanning = 0;
+    double sinkage = 0.0, verticalForce = 0.0, otherShare = 0.0;
+  };
+  std::vector<std::vector<SoilTally>> tallies(caseSlips.size(), std::vector<SoilTally>(soilMap.size()));
   auto sample = [&](std::size_t c, const scm::RigSample& s) {
     const scm::StageClock clock(seriesTime[c].output);
     series.add(c, s);
+    if (!soilMap.uniform() && s.time > rs.rig.rampTime) {
+      SoilTally& t = tallies[c][std::size_t(s.soil)];
+      ++t.steps;
+      t.spanning += s.otherSoilShare > 0.0;
+      t.sinkage += s.sinkage, t.verticalForce += s.verticalForce, t.otherShare += s.otherSoilShare;
+    }
   };
   const auto sweep = scm::runSlipSweep(scene.model, wheel, rs.rig, rs.slips, rs.dt, rs.steps,
                                        rs.steadyFrom, std::ref(bar), terrain, sample);
@@ -266,6 +282,46 @@ void runRigScene(SceneRun& run) {
     series.finish();
   }
   summary["terrains"] = terrains;
+  if (!soilMap.uniform()) {
+    // Per case (in slip order), per soil of the map.
+    nlohmann::json cases = nlohmann::json::array();
+    for (std::size_t c = 0; c < caseSlips.size(); ++c) {
+      nlohmann::json soils = nlohmann::json::array();
+      for (std::size_t k = 0; k < soilMap.size(); ++k) {
+        const SoilTally& t = tallies[c][k];
+        const double n = double(std::max<std::size_t>(t.steps, 1));
+        soils.push_back({{"soil", labels[k]},
+                         {"name", scm::soilOf(scene.model, k).name},
+                         {"steps", t.steps},
+                         {"steps_spanning_two_soils", t.spanning},
+                         {"mean_sinkage", t.sinkage / n},
+                         {"mean_vertical_force", t.verticalForce / n},
+                         {"mean_other_soil_force_share", t.otherShare / n}});
+      }
+      cases.push_back({{"slip", caseSlips[c]}, {"soils", soils}});
+    }
+    summary["soil_map"] = cases;
+  }
+  if (!soilMap.uniform()) {
+    // Per case (in slip order), per soil of the map.
+    nlohmann::json cases = nlohmann::json::array();
+    for (std::size_t c = 0; c < caseSlips.size(); ++c) {
+      nlohmann::json soils = nlohmann::json::array();
+      for (std::size_t k = 0; k < soilMap.size(); ++k) {
+        const SoilTally& t = tallies[c][k];
+        const double n = double(std::max<std::size_t>(t.steps, 1));
+        soils.push_back({{"soil", labels[k]},
+                         {"name", scm::soilOf(scene.model, k).name},
+                         {"steps", t.steps},
+                         {"steps_spanning_two_soils", t.spanning},
+                         {"mean_sinkage", t.sinkage / n},
+                         {"mean_vertical_force", t.verticalForce / n},
+                         {"mean_other_soil_force_share", t.otherShare / n}});
+      }
+      cases.push_back({{"slip", caseSlips[c]}, {"soils", soils}});
+    }
+    summary["soil_map"] = cases;
+  }
   summary["terrain"] = {
       {"touched_nodes", touchedNodes},
       {"bytes", terrainBytes},
@@ -308,7 +364,9 @@ void runPrescribedScene(SceneRun& run) {
   scm::World world;
   std::vector<scm::Trajectory> paths;
   for (const auto& b : ps.bodies) {
-    scm::addBody(scene.model, world, scm::BodyModel(b.name, b.mesh, b.mu, b.vEps));
+    scm::BodyModel body(b.name, b.mesh, b.mu, b.vEps);
+    body.setMuOfSoil(b.muOfSoil);
+    scm::addBody(scene.model, world, std::move(body));
     world.bodies.back().setPose(b.pose);
     world.bodies.back().setTwist(b.twist);
     paths.push_back(b.path);

@@ -14,6 +14,7 @@ add_library(scm_engine STATIC
   stage_kinematics.cpp
   step.cpp
   soil.cpp
+  soil_map.cpp
   terrain.cpp)
 target_include_directories(scm_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

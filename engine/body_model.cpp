@@ -1,3 +1,4 @@
+#include <cmath>
 #include "engine/body_model.hpp"
 
 #include <algorithm>
@@ -57,5 +58,7 @@ BodyModel::BodyModel(std::string name, TriangleMesh mesh, double mu, double vEps
     clusterBoxes_.push_back(b);
   }
 }
+
+double BodyModel::muOn(const Soil& s) const { return muOfSoil_ ? std::tan(s.phi) : mu_; }
 
 }  // namespace scm

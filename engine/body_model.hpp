@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/mesh.hpp"
+#include "engine/soil.hpp"
 #include "kernels/ray_caster.hpp"
 #include "kernels/surface_mesh.hpp"
 
@@ -28,6 +29,11 @@ class BodyModel {
   const kernels::RayCaster& caster() const { return *caster_; }
   const kernels::SurfaceMesh& surface() const { return surface_; }
   double mu() const { return mu_; }      // [-]
+  // With a soil map: true when the body's friction is each soil's tan(phi) (no mu given), so
+  // that it changes with the soil it presses; false: mu() on every soil.
+  bool muOfSoil() const { return muOfSoil_; }
+  void setMuOfSoil(bool on) { muOfSoil_ = on; }
+  double muOn(const Soil& s) const;  // the friction coefficient on soil s [-]
   double vEps() const { return vEps_; }  // [m/s]
   // A box per spatially compact cluster of triangles (Morton order of their centroids): cheap
   // bounds that stay tight as the body turns (the kinematics stage turns them).
@@ -42,6 +48,7 @@ class BodyModel {
   std::vector<Eigen::Vector3d> vertexNormals_;
   std::shared_ptr<const kernels::RayCaster> caster_;  // never changed after the build: copies share it
   double mu_, vEps_;
+  bool muOfSoil_ = false;
 };
 
 }  // namespace scm

@@ -6,6 +6,7 @@
 #include "engine/base_surface.hpp"
 #include "engine/body_model.hpp"
 #include "engine/soil.hpp"
+#include "engine/soil_map.hpp"
 #include "engine/terrain.hpp"
 #include "kernels/centrality.hpp"
 #include "kernels/contact_forces.hpp"
@@ -41,12 +42,16 @@ struct ModelOptions {
 };
 
 struct Model {
-  Soil soil;
+  Soil soil;        // the soil everywhere the map lays no other (soil index 0)
+  SoilMap soilMap;  // soils laid by polygons and a raster, and layers (docs/model.md, "Soil maps")
   GridSpec grid;
   BaseSurface base = BaseSurface::flat(0.0);
   ModelOptions options;
   std::vector<BodyModel> bodies;  // mesh, BVH and friction of each body (World::bodies: where it is)
 };
+
+// Soil k of the model: 0 its own soil, else the map's.
+inline const Soil& soilOf(const Model& m, std::size_t k) { return k == 0 ? m.soil : m.soilMap[k].soil; }
 
 // Contact parameters of one body on this soil (docs/equations.md §1: mu defaults to tan phi).
 kernels::ContactSoil contactSoil(const Soil& soil, double mu, double vEps);

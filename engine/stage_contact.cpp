@@ -13,6 +13,7 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   BodyScratch& s = w.scratch[b];
   BodyContact& out = w.contacts[b];
   out = BodyContact{};
+  s.soilShares.clear();
   const std::size_t n = s.field.win.size();
   if (n == 0) return;
   s.gamma.resize(n);
@@ -41,7 +42,26 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   motion.reference = body.pose().position;
   motion.velocity = body.twist().linear;
   motion.omega = body.twist().angular;
-  const kernels::ContactSoil soil = contactSoil(m.soil, m.bodies[b].mu(), m.bodies[b].vEps());
+  const BodyModel& bm = m.bodies[b];
+  const kernels::ContactSoil soil = contactSoil(m.soil, bm.mu(), bm.vEps());
+  // A soil map: each node's top soil, and this body's contact parameters on every soil
+  // (a few entries; no allocation once sized).
+  const bool mapped = !m.soilMap.uniform();
+  kernels::SoilColumns columns;
+  if (mapped) {
+    m.soilMap.fill(s.field.win, s.nodeSoil);
+    const std::size_t ns = m.soilMap.size();
+    s.soils.resize(ns);
+    s.soilThickness.resize(ns);
+    s.soilBelow.resize(ns);
+    for (std::size_t k = 0; k < ns; ++k) {
+      const Soil& sk = soilOf(m, k);
+      s.soils[k] = contactSoil(sk, bm.muOn(sk), bm.vEps());
+      s.soilThickness[k] = m.soilMap[k].thickness;
+      s.soilBelow[k] = m.soilMap[k].below;
+    }
+    columns = {s.soils.data(), s.soilThickness.data(), s.soilBelow.data(), s.nodeSoil.data()};
+  }
   kernels::ShearDisplacement shear;
   if (m.options.contact.frictionModel == kernels::FrictionModel::JanosiHanamoto) {
     // Carry each node's shear displacement over from the last step's window (0 for nodes
@@ -59,7 +79,19 @@ void contactForces(const Model& m, World& w, std::size_t b) {
     shear = {&s.shearBefore, &s.shearAfter, w.dt};
   }
   out.contact = kernels::contactForces(s.field, s.patches, s.gamma, soil, m.options.contact, motion, s.pressure,
-                                       s.force, shear);
+                                       s.force, shear, mapped ? &columns : nullptr);
+  if (mapped) {
+    // What each soil's nodes carried, and the soil under most of the footprint.
+    s.soilShares.assign(m.soilMap.size(), SoilShare{});
+    for (std::uint32_t k : s.patches.order) {
+      SoilShare& share = s.soilShares[s.nodeSoil[k]];
+      ++share.nodes;
+      share.area += s.field.area[k];
+      share.force += s.force[k];
+    }
+    for (std::size_t k = 1; k < s.soilShares.size(); ++k)
+      if (s.soilShares[k].area > s.soilShares[out.soil].area) out.soil = std::uint8_t(k);
+  }
   if (shear.current) {
     s.shearLast.swap(s.shearAfter);
     s.shearWindow = s.field.win;

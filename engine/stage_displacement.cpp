@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 
 #include "engine/errors.hpp"
@@ -75,9 +76,15 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
     // Soil is not deposited where the body is about to press it again: a border node takes
     // deposit only where the body is at least d tan(repose) above it (behind a rolling
     // wheel's lowest point the gap is ~0; ahead of its front and beside it, it is open).
-    const double gap = win.d * std::tan(m.soil.repose);
+    // With a soil map, each node's own angle of repose.
+    const bool mapped = !m.soilMap.uniform() && s.nodeSoil.size() == n;
+    std::array<double, 256> gaps;
+    gaps[0] = win.d * std::tan(m.soil.repose);
+    if (mapped)
+      for (std::size_t k = 1; k < m.soilMap.size(); ++k) gaps[k] = win.d * std::tan(soilOf(m, k).repose);
+    auto gapAt = [&](std::size_t k) { return mapped ? gaps[s.nodeSoil[k]] : gaps[0]; };
     s.room.resize(n);
-    for (std::size_t k = 0; k < n; ++k) s.room[k] = !(s.field.zb[k] - s.field.h[k] < gap);
+    for (std::size_t k = 0; k < n; ++k) s.room[k] = !(s.field.zb[k] - s.field.h[k] < gapAt(k));
     const std::int64_t given = kernels::depositDisplaced(win, s.lowered, s.room, s.removed, s.field.ncell,
                                                          opt.exponent, s.deposition, s.deposit);
     // No border node inside the terrain (a body over its edge): keep the soil where it is.
@@ -92,7 +99,7 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
       // body is above it at all; beyond its bounds zb is +inf).
       s.capacity.resize(n);
       for (std::size_t k = 0; k < n; ++k) {
-        const double room = s.field.zb[k] - s.field.h[k] - gap;  // [m]
+        const double room = s.field.zb[k] - s.field.h[k] - gapAt(k);  // [m]
         s.capacity[k] = !(room < HeightField::kRange) ? kernels::kNoLimit
                         : room > 0.0                  ? std::int64_t(room / HeightField::kUnit)
                                                       : 0;

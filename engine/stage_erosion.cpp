@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -86,6 +87,20 @@ class TerrainSource final : public kernels::ErosionSource {
     }
     return true;
   }
+
+  // Each node's soil (a soil map): the map's soil at the block's nodes.
+  void soils(std::int64_t ti, std::int64_t tj, std::uint8_t* soil) override {
+    const int S = tile_ + 2;
+    const GridSpec& g = m_.grid;
+    kernels::Window block;
+    block.nx = block.ny = S;
+    block.d = g.spacing;
+    block.i0 = ti * tile_ - 1, block.j0 = tj * tile_ - 1;
+    block.x0 = g.x(block.i0), block.y0 = g.y(block.j0);
+    m_.soilMap.fill(block, *soilBlock);
+    std::copy(soilBlock->begin(), soilBlock->end(), soil);
+  }
+  std::vector<std::uint8_t>* soilBlock = nullptr;  // the block's soils (the group's buffer)
 
  private:
   const Model& m_;
@@ -204,7 +219,15 @@ void holdAndSeed(const Model& m, World& w, std::size_t b) {
   const std::size_t n = std::min(win.size(), s.field.inside.size());
   e.heldWindow[b] = win;
   held.assign(win.size(), 0);
-  for (std::size_t k = 0; k < n; ++k) held[k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < dzLimit;
+  if (!m.soilMap.uniform() && s.nodeSoil.size() >= n) {
+    // Each node's own dz_limit (its top soil's angle of repose).
+    std::array<double, 256> limits;
+    for (std::size_t k = 0; k < m.soilMap.size(); ++k) limits[k] = m.grid.spacing * std::tan(soilOf(m, k).repose);
+    for (std::size_t k = 0; k < n; ++k)
+      held[k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < limits[s.nodeSoil[k]];
+  } else {
+    for (std::size_t k = 0; k < n; ++k) held[k] = s.field.inside[k] || s.field.zb[k] - s.field.h[k] < dzLimit;
+  }
   // A body that lifts clear of the soil has an empty window; its reach stays where it last
   // touched, so what it left unsettled goes on relaxing there.
   const int margin = int(std::ceil(m.options.deformation.erosionMargin / m.grid.spacing));
@@ -263,6 +286,18 @@ void erodeSoil(const Model& m, World& w) {
   opt.tolerance = m.options.deformation.erosionTolerance * opt.dzLimit;
   opt.maxIterations = m.options.deformation.erosionMaxIterations;
   opt.tile = m.options.deformation.erosionTile;
+  if (!m.soilMap.uniform()) {
+    // Each node by its own soil's angle of repose.
+    e.soilDzLimit.resize(m.soilMap.size());
+    e.soilTolerance.resize(m.soilMap.size());
+    for (std::size_t k = 0; k < m.soilMap.size(); ++k) {
+      e.soilDzLimit[k] = m.grid.spacing * std::tan(soilOf(m, k).repose);
+      e.soilTolerance[k] = m.options.deformation.erosionTolerance * e.soilDzLimit[k];
+    }
+    opt.soils = m.soilMap.size();
+    opt.soilDzLimit = e.soilDzLimit.data();
+    opt.soilTolerance = e.soilTolerance.data();
+  }
   const std::int64_t T = opt.tile;
   const std::size_t nb = w.scratch.size();
   sizeErosionState(w);
@@ -285,6 +320,7 @@ void erodeSoil(const Model& m, World& w) {
   auto relaxGroup = [&](std::size_t g, const kernels::ErosionSeeds& sd) {
     ErosionState::Group& G = e.groups[g];
     TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow, G.baseCache);
+    source.soilBlock = &G.soilBlock;
     G.report = kernels::relax(G.scratch.tiles, sd, source, HeightField::kUnit, opt);
     // The nodes that changed, listed by the thread that relaxed them: the write-back, on one
     // thread, reads only this list.

@@ -30,12 +30,27 @@ struct BodyContact {
   double maxSinkage = 0.0;           // largest h0 - zb over the footprint [m]
   double displacedVolume = 0.0;      // soil lowered under the body this step [m^3]
   double depositedVolume = 0.0;      // soil put on its border nodes this step [m^3]
+  std::uint8_t soil = 0;             // the soil (top soil index) under most of the footprint's area
   std::size_t nonFinite = 0;         // node forces that were NaN/inf and were zeroed
   std::size_t firstNonFinite = 0;    // global index hint of the first such node
 };
 
+// One soil's part of a body's footprint this step (the nodes whose top soil it is).
+struct SoilShare {
+  std::size_t nodes = 0;
+  double area = 0.0;                                   // sum of a_i [m^2]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     // sum of the node forces [N]
+};
+
 // Per-body buffers, sized on the first steps and reused (no allocation per step after).
 struct BodyScratch {
+  // Soil maps (Model::soilMap not uniform): each window node's top soil, this body's contact
+  // parameters per soil, and what each soil's nodes carried this step.
+  std::vector<std::uint8_t> nodeSoil;
+  std::vector<kernels::ContactSoil> soils;
+  std::vector<double> soilThickness;
+  std::vector<std::uint8_t> soilBelow;
+  std::vector<SoilShare> soilShares;
   kernels::FootprintField field;
   kernels::PatchSet patches;
   std::vector<double> gamma, pressure;
@@ -97,6 +112,7 @@ struct ErosionState {
     kernels::ErosionScratch scratch;   // its tiles and seeds
     std::vector<std::int64_t> block;   // one tile's offsets as read [units]
     std::vector<double> baseRow;       // one row of a tile's base heights [m]
+    std::vector<std::uint8_t> soilBlock;  // one tile's soils (a soil map)
     BaseTileCache baseCache;           // base heights [units] of the tiles it loaded lately
     kernels::ErosionReport report;     // what its relaxation did this step
     std::vector<Change> changes;       // the nodes it changed this step, in tile order
@@ -108,6 +124,7 @@ struct ErosionState {
   std::vector<TileRect> reachTiles;                   // per body: the tiles its reach covers
   std::vector<int> groupOf;                           // per body: its group (-1: no reach yet)
   std::vector<int> groupRoot;                         // union-find scratch for the groups
+  std::vector<double> soilDzLimit, soilTolerance;     // a soil map's dz_limit and tolerance per soil [m]
   int iterations = 0;          // passes this step
   bool converged = true;       // nothing over the tolerance left this step
   double maxExcess = 0.0;      // largest remaining excess [m]

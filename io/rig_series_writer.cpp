@@ -14,8 +14,10 @@ constexpr const char* kName = "rig_series.csv";
 
 }  // namespace
 
-RigSeriesWriter::RigSeriesWriter(const std::string& dir, const std::vector<double>& caseSlips, int every)
-    : dir_(dir), every_(every < 1 ? 1 : every) {
+RigSeriesWriter::RigSeriesWriter(const std::string& dir, const std::vector<double>& caseSlips, int every,
+                                 std::vector<std::string> soilLabels)
+    : dir_(dir), every_(every < 1 ? 1 : every), labels_(std::move(soilLabels)) {
+  if (labels_.empty()) labels_.push_back("default");
   parts_.resize(caseSlips.size());
   for (std::size_t c = 0; c < parts_.size(); ++c) {
     Part& p = parts_[c];
@@ -51,7 +53,9 @@ void RigSeriesWriter::add(std::size_t c, const RigSample& s) {
   // 10 significant digits, what the other CSV writers' setprecision(10) gives.
   CsvRow row;
   row.number(p.slip).number(s.time).number(s.x).number(s.z).number(s.drawbarPull).number(s.torque);
-  row.number(s.verticalForce).number(s.sinkage).number(s.slip).write(p.file);
+  row.number(s.verticalForce).number(s.sinkage).number(s.slip);
+  row.text(std::size_t(s.soil) < labels_.size() ? labels_[std::size_t(s.soil)] : "default").number(s.otherSoilShare);
+  row.write(p.file);
 }
 
 std::string RigSeriesWriter::finish() {
@@ -59,7 +63,7 @@ std::string RigSeriesWriter::finish() {
   const fs::path tmp = temporarySibling(final);
   std::FILE* out = std::fopen(tmp.c_str(), "wb");
   if (!out) throwInput(tmp.string(), "output", kName, "cannot write file");
-  std::fputs("slip,time_s,x_m,z_m,drawbar_pull_N,torque_Nm,vertical_force_N,sinkage_m,wheel_slip\n", out);
+  std::fputs("slip,time_s,x_m,z_m,drawbar_pull_N,torque_Nm,vertical_force_N,sinkage_m,wheel_slip,soil,other_soil_force_share\n", out);
   bool ok = true;
   std::vector<char> buffer(1 << 16);
   for (Part& p : parts_) {

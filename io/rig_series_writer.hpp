@@ -13,7 +13,9 @@ namespace scm::io {
 
 class RigSeriesWriter {
  public:
-  RigSeriesWriter(const std::string& dir, const std::vector<double>& caseSlips, int every);
+  // soilLabels: the soil map's labels by index (the `soil` column); empty: "default".
+  RigSeriesWriter(const std::string& dir, const std::vector<double>& caseSlips, int every,
+                  std::vector<std::string> soilLabels = {});
   ~RigSeriesWriter();
   RigSeriesWriter(const RigSeriesWriter&) = delete;
   RigSeriesWriter& operator=(const RigSeriesWriter&) = delete;
@@ -32,6 +34,7 @@ class RigSeriesWriter {
   };
   std::string dir_;
   int every_;
+  std::vector<std::string> labels_;
   std::vector<Part> parts_;
   void close();
 };

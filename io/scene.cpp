@@ -10,6 +10,7 @@
 #include "io/dem.hpp"
 #include "io/dem_gdal.hpp"
 #include "io/mesh_import.hpp"
+#include "io/soil_map_json.hpp"
 
 namespace scm::io {
 namespace {
@@ -448,6 +449,7 @@ SceneSpec readScene(const std::string& path, bool force) {
     return s;
   }
   readTerrain(root.child("terrain"), s.model);
+  if (root.has("soil_map")) readSoilMap(root.child("soil_map"), path, s.model);
   // What press and wheel_rig scenes share (read as a press scene; a rig takes its one body).
   PrescribedScene ps;
   int seriesEvery = 1;
@@ -500,6 +502,7 @@ SceneSpec readScene(const std::string& path, bool force) {
         body.twist = Twist{};
       }
     }
+    body.muOfSoil = !b.has("mu");
     body.mu = b.number("mu", std::tan(s.model.soil.phi));
     if (body.mu < 0) throwInput(path, b.field("mu"), formatValue(body.mu), "friction coefficient must be >= 0");
     body.vEps = b.positive("v_eps", 0.005);

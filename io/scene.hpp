@@ -23,6 +23,7 @@ struct BodySpec {
   Twist twist;    // at t = 0
   Trajectory path = Trajectory::constant(Pose{}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   double mu = 0.0;     // [-], default tan(phi)
+  bool muOfSoil = false;  // no mu given: tan(phi) of the soil pressed (a soil map's soils)
   double vEps = 0.005; // [m/s]
 };
 

@@ -25,10 +25,34 @@ Wrench sum(const Wrench& a, const Wrench& b) { return {a.force + b.force, a.mome
 
 }  // namespace
 
+double layeredPressure(const SoilColumns& col, std::uint8_t top, double b, double gamma, double z,
+                       std::uint8_t& layer) {
+  std::uint8_t s = top;
+  double depth = 0.0, zeq = 0.0;  // the interface above soil s [m]; the sinkage at which s alone carries its pressure [m]
+  for (;;) {
+    const ContactSoil& soil = col.soils[s];
+    const double modulus = bekkerModulus(soil.kc, soil.kphi, std::max(b, soil.bMin));  // eq (4)
+    const double t = col.thickness[s];
+    if (t <= 0.0 || z <= depth + t) {
+      layer = s;
+      return std::max(0.0, bekkerPressure(gamma * modulus, z - depth + zeq, soil.n));
+    }
+    // Down through the interface at depth + t: the pressure there, and the sinkage of the
+    // soil below that carries it alone.
+    const double p = std::max(0.0, bekkerPressure(modulus, t + zeq, soil.n));
+    const std::uint8_t next = col.below[s];
+    const ContactSoil& lower = col.soils[next];
+    const double m2 = bekkerModulus(lower.kc, lower.kphi, std::max(b, lower.bMin));
+    zeq = m2 > 0.0 && p > 0.0 ? std::pow(p / m2, 1.0 / lower.n) : 0.0;
+    depth += t;
+    s = next;
+  }
+}
+
 ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
                             const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
                             std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force,
-                            const ShearDisplacement& shear) {
+                            const ShearDisplacement& shear, const SoilColumns* columns) {
   const bool janosi = sw.frictionModel == FrictionModel::JanosiHanamoto && shear.previous && shear.current;
   ContactResult out;
   const Window& w = f.win;
@@ -45,12 +69,16 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
             const Eigen::Vector3d x(w.x(w.li(n)), w.y(w.lj(n)), f.zcell[n]);
             const Eigen::Vector3d& nu = f.ncell[n];
             const double z = f.h0[n] - f.zcell[n];  // sinkage below the undisturbed level, §4
-            const double p = std::max(0.0, bekkerPressure(gamma[n] * modulus, z, soil.n));  // eq (4)
+            // The soil pressed: the scene's, or the node's own layer at this sinkage.
+            std::uint8_t layer = 0;
+            const double p = columns ? layeredPressure(*columns, columns->top[n], patch.bstar, gamma[n], z, layer)
+                                     : std::max(0.0, bekkerPressure(gamma[n] * modulus, z, soil.n));  // eq (4)
+            const ContactSoil& here = columns ? columns->soils[layer] : soil;
             pressure[n] = p;
-            const double as = a / std::max(std::abs(nu.z()), soil.cosThetaMax);  // body surface area, §5
+            const double as = a / std::max(std::abs(nu.z()), here.cosThetaMax);  // body surface area, §5
             const Eigen::Vector3d arm = x - motion.reference;
             const Eigen::Vector3d v = motion.velocity + motion.omega.cross(arm);
-            const double strength = soil.c + p * soil.tanPhi;  // Mohr-Coulomb strength [Pa]
+            const double strength = here.c + p * here.tanPhi;  // Mohr-Coulomb strength [Pa]
 
             // eq (5): sinkage resistance along the normal, or vertical (Bekker on a_i).
             const Eigen::Vector3d Fs = sw.direction == PressureDirection::Normal
@@ -70,11 +98,11 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
                 // docs/equations.md §5: tau = (c + p tan phi)(1 - e^(-j/K)), j grown by |v_t| dt in contact.
                 const double j = (*shear.previous)[n] + speed * shear.dt;
                 (*shear.current)[n] = j;
-                const double tau = strength * (1.0 - std::exp(-j / soil.shearK));
+                const double tau = strength * (1.0 - std::exp(-j / here.shearK));
                 if (speed > 0.0) Ff = -tau * as * (vt / speed);
               } else if (speed > 0.0) {
                 // eq (7): Coulomb capped by Mohr-Coulomb, regularised below v_eps.
-                const double traction = std::min(soil.mu * p, strength) * std::min(1.0, speed / soil.vEps);
+                const double traction = std::min(here.mu * p, strength) * std::min(1.0, speed / here.vEps);
                 Ff = -traction * as * (vt / speed);
               }
             }

@@ -44,6 +44,26 @@ struct ShearDisplacement {
   double dt = 0.0;                                // [s]
 };
 
+// Soil that varies by node (docs/model.md, "Soil maps"): each window node's top soil, and
+// each soil's layer, its thickness and the soil below it (a column of layers ends at a soil
+// of thickness 0, which goes down forever). A node presses the layer its sinkage reaches:
+// pressure by the equivalent-sinkage rule (continuous across each interface), strength and
+// shear from that layer's soil.
+struct SoilColumns {
+  const ContactSoil* soils = nullptr;   // by soil index
+  const double* thickness = nullptr;    // per soil: its layer's thickness [m] (0: no layer)
+  const std::uint8_t* below = nullptr;  // per soil: the soil under its layer
+  const std::uint8_t* top = nullptr;    // per window node: its top soil
+};
+
+// Pressure [Pa] at sinkage z [m] in the column of layers from soil `top`, with b the patch's
+// size [m] and gamma its centrality: inside the first layer Bekker's law of its soil, eq (4);
+// below an interface at depth D, the next soil's law from the sinkage z_eq at which that soil
+// alone carries the pressure p(D) reached above it, p = gamma M'(z - D + z_eq)^n'. `layer`
+// receives the soil pressed.
+double layeredPressure(const SoilColumns& col, std::uint8_t top, double b, double gamma, double z,
+                       std::uint8_t& layer);
+
 struct BodyMotion {
   Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // moment reference point, world [m]
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();   // of the reference point [m/s]
@@ -62,10 +82,11 @@ struct ContactResult {
 };
 
 // gamma: centrality weight per node (window-indexed). Writes pressure [Pa] and force [N]
-// per node (window-indexed) for the nodes of ps.order.
+// per node (window-indexed) for the nodes of ps.order. columns: soil by node (null: `soil`
+// everywhere; given, `soil` only counts the patches clamped at its b_min).
 ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
                             const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
                             std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force,
-                            const ShearDisplacement& shear = {});
+                            const ShearDisplacement& shear = {}, const SoilColumns* columns = nullptr);
 
 }  // namespace scm::kernels

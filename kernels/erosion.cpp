@@ -92,6 +92,7 @@ int ErosionTiles::load(const ErosionTileKey& key, ErosionSource& source) {
     h_.resize(n * area_), h0_.resize(n * area_), pending_.resize(n * area_);
     marks_.resize(n * std::size_t(side_)), heldScratch_.resize(area_);
   }
+  if (perSoil_ && soil_.size() < h_.size()) soil_.resize(h_.size());
   std::int64_t* h = &h_[t * area_];
   b->key = key, b->stamp = stamp_;
   if (!source.load(key.ti, key.tj, h, heldScratch_.data())) {
@@ -101,6 +102,7 @@ int ErosionTiles::load(const ErosionTileKey& key, ErosionSource& source) {
   }
   b->slot = int(t);
   ++count_;
+  if (perSoil_) source.soils(key.ti, key.tj, &soil_[t * area_]);
   keys_[t] = key;
   for (std::size_t k = 0; k < area_; ++k)
     if (heldScratch_[k]) h[k] = kHeld;
@@ -192,7 +194,7 @@ void ErosionTiles::sweepT(std::size_t t, int colour, bool send, const Limits& li
            a += 2 * along[q])
         H[a] = Hn[a];
     }
-    const std::int64_t over = lim.over, overTol = lim.overTol;
+    const std::uint8_t* const soil = perSoil_ ? &soil_[t * area_] : nullptr;
     // Nodes off the tile's edge: their four neighbours are in this tile (a shorter path).
     const std::uint64_t inner = row & ~std::uint64_t(1) & ~(std::uint64_t(1) << (T - 1));
     // Marks made meanwhile are of the other colour, or of nodes already visited (for the next
@@ -220,10 +222,13 @@ void ErosionTiles::sweepT(std::size_t t, int colour, bool send, const Limits& li
           mark(y, bit);
           continue;
         }
+        // The node's own soil's limits (a soil map), else the one soil's.
+        const Limits& L = soil ? soilLimits_[soil[(hk - H)]] : lim;
+        const std::int64_t over = L.over, overTol = L.overTol;
         const std::int64_t dz[4] = {h - hk[1], h - hk[-1], h - hk[S], h - hk[-S]};
         const std::int64_t maxDz = std::max(std::max(dz[0], dz[1]), std::max(dz[2], dz[3]));
         if (maxDz <= overTol) continue;  // within the tolerance: settled
-        worst = std::max(worst, maxDz);
+        worst = std::max(worst, maxDz - over + lim.over);  // its excess, as over the first soil's limit
         // The neighbours below the limit and their differences (held ones are far above).
         std::int64_t below[4], sum = 0;
         for (int q = 0; q < 4; ++q) sum += below[q] = dz[q] > over ? dz[q] : 0;
@@ -240,7 +245,7 @@ void ErosionTiles::sweepT(std::size_t t, int colour, bool send, const Limits& li
             continue;
           }
         }
-        const double excess = 0.5 * (double(maxDz) - lim.limit);  // eq (12): half the excess moves
+        const double excess = 0.5 * (double(maxDz) - L.limit);  // eq (12): half the excess moves
         std::int64_t o[4], sent = 0;
         if (sum == maxDz) {  // one neighbour below the limit (the common case): it takes it all, no division
           sent = std::int64_t(excess);
@@ -315,6 +320,17 @@ ErosionReport relax(ErosionTiles& tiles, const ErosionSeeds& seeds, ErosionSourc
   // Differences are integers: d > x for a real x is d > floor(x).
   lim.over = std::int64_t(std::floor(lim.limit));
   lim.overTol = std::int64_t(std::floor((opt.dzLimit + opt.tolerance) / unit));
+  tiles.perSoil_ = opt.soils > 0;
+  if (tiles.perSoil_) {
+    tiles.soilLimits_.resize(opt.soils);
+    for (std::size_t k = 0; k < opt.soils; ++k) {
+      ErosionTiles::Limits& l = tiles.soilLimits_[k];
+      l.limit = opt.soilDzLimit[k] / unit;
+      l.over = std::int64_t(std::floor(l.limit));
+      l.overTol = std::int64_t(std::floor((opt.soilDzLimit[k] + opt.soilTolerance[k]) / unit));
+    }
+    lim = tiles.soilLimits_[0];
+  }
   const int T = opt.tile;
   const std::size_t S = std::size_t(T + 2);
   std::vector<int>& set = tiles.set_;

@@ -27,6 +27,13 @@ struct ErosionOptions {
   double tolerance = 0.0;     // a node sends soil while its excess exceeds this; converged when none does [m]
   int maxIterations = 100;    // passes per call (per step); what is left carries over
   int tile = 16;              // nodes per tile side (even, 2..64)
+  // Soils that vary by node (a soil map): dz_limit and the tolerance per soil index [m]; a
+  // node sends soil by its own soil's limit (the soil at the top of a slope slides at its own
+  // angle of repose). Empty: dzLimit and tolerance everywhere. The source gives each node's
+  // soil (ErosionSource::soils).
+  std::size_t soils = 0;
+  const double* soilDzLimit = nullptr;    // [soils] [m]
+  const double* soilTolerance = nullptr;  // [soils] [m]
 };
 
 struct ErosionReport {
@@ -64,6 +71,11 @@ struct ErosionSeeds {
 class ErosionSource {
  public:
   virtual bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) = 0;
+  // With ErosionOptions::soils > 0: after load() of the same tile, each of its (tile + 2)^2
+  // nodes' soil index, laid out as h[].
+  virtual void soils(std::int64_t ti, std::int64_t tj, std::uint8_t* soil) {
+    (void)ti, (void)tj, (void)soil;
+  }
 
  protected:
   ~ErosionSource() = default;
@@ -121,6 +133,10 @@ class ErosionTiles {
   // to the node and not yet gathered [units]; on the apron, sent to the neighbour tile's node.
   std::vector<std::int64_t> h_, h0_, pending_;
   std::vector<std::uint8_t> heldScratch_;  // a loading tile's held flags
+  // Soil maps: each node's soil index (with the apron) and each soil's limits.
+  bool perSoil_ = false;
+  std::vector<std::uint8_t> soil_;
+  std::vector<Limits> soilLimits_;
   // Per tile: marked nodes, one word per row (bit x for node x); and marks on the apron, per
   // side and colour (bit s for the s-th node along the side), for the neighbour to collect.
   std::vector<std::uint64_t> marks_;

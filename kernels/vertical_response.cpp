@@ -24,8 +24,8 @@ double powOnePlus(double x, double n) {
 double VerticalResponse::pressure(const Node& q, double dz) const {
   const double zeta = q.zeta - dz;
   if (!(zeta > 0.0)) return 0.0;
-  if (q.p0 > 0.0) return q.p0 * powOnePlus(-dz / q.zeta, n_);
-  return bekkerPressure(modulus_, zeta, n_);  // eq (4) with gamma 1
+  if (q.p0 > 0.0) return q.p0 * powOnePlus(-dz / q.zeta, q.n);
+  return bekkerPressure(q.modulus, zeta, q.n);  // eq (4) with gamma 1
 }
 
 void VerticalResponse::build(const FootprintField& f, const std::vector<double>& pressure,
@@ -41,7 +41,14 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
   cell_ = w.d * w.d;
   n_ = in.exponent;
   modulus_ = in.modulus;
+  perNode_ = in.nodeExponent && in.nodeModulus;
+  mixedN_ = false;
   if (n == 0) return;
+  if (perNode_) {
+    // One exponent over the window (one soil, or soils alike in n): the series holds.
+    n_ = in.nodeExponent[0];
+    for (std::size_t k = 1; k < n && !mixedN_; ++k) mixedN_ = in.nodeExponent[k] != n_;
+  }
   constexpr double kMiss = -std::numeric_limits<double>::infinity();
   s_.resize(n);
   // The penetration at dz = 0 per node (the body's surface moved along with its twist). The
@@ -91,15 +98,17 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
       q.w = width;
       q.zeta = f.h0[k] - f.h[k] + s;  // h0 - (the surface's next height)
       q.p0 = 0.0;
+      q.n = perNode_ ? in.nodeExponent[k] : n_;
+      q.modulus = perNode_ ? in.nodeModulus[k] : modulus_;
       const double frac = ramp(q.s, q.w, 0.0);
       // p0 is wanted where the cell is covered at dz = 0 (for the change from there and the
       // stiffness); elsewhere the pressure comes from c at the dz asked about.
       if (q.zeta > 0.0 && frac > 0.0) {
         const double now = f.h0[k] - f.zcell[k];  // the sinkage this step's pressure was found at
         if (f.label[k] >= 0 && pressure[k] > 0.0 && now > 0.0)
-          q.p0 = pressure[k] * powOnePlus((q.zeta - now) / now, n_);
+          q.p0 = pressure[k] * powOnePlus((q.zeta - now) / now, q.n);
         else
-          q.p0 = in.modulus * std::pow(q.zeta, n_);
+          q.p0 = q.modulus * std::pow(q.zeta, q.n);
       }
       if (q.s - 0.5 * q.w >= 0.0 && q.p0 > 0.0) {
         covered_.push_back(q);
@@ -113,7 +122,7 @@ void VerticalResponse::build(const FootprintField& f, const std::vector<double>&
         nodes_.push_back(q);
       }
       if (frac > 0.0 && frac < 1.0) stiffness0_ += cell_ * q.p0 / q.w;
-      if (q.zeta > 0.0) pressureStiffness0_ += cell_ * frac * n_ * q.p0 / q.zeta;
+      if (q.zeta > 0.0) pressureStiffness0_ += cell_ * frac * q.n * q.p0 / q.zeta;
     }
   stiffness0_ += pressureStiffness0_;
 }
@@ -127,13 +136,13 @@ double VerticalResponse::change(double dz, double* slope) const {
     sum += f1 * p1 - f0 * q.p0;
     if (slope) {
       const double zeta = q.zeta - dz;
-      double d = zeta > 0.0 ? -f1 * n_ * p1 / zeta : 0.0;
+      double d = zeta > 0.0 ? -f1 * q.n * p1 / zeta : 0.0;
       if (f1 > 0.0 && f1 < 1.0) d -= p1 / q.w;
       dsum += d;
     }
   };
   for (const Node& q : nodes_) add(q);
-  if (dz <= coveredDown_ && std::abs(dz) < kSeries * zetaMin_) {
+  if (!mixedN_ && dz <= coveredDown_ && std::abs(dz) < kSeries * zetaMin_) {
     // p0 ((1 + x)^n - 1) with x = -dz / zeta, summed by the series' moments.
     const double n = n_, c1 = n, c2 = n * (n - 1.0) / 2.0, c3 = n * (n - 1.0) * (n - 2.0) / 6.0;
     sum += -dz * c1 * moment_[0] + dz * dz * c2 * moment_[1] - dz * dz * dz * c3 * moment_[2];

@@ -31,6 +31,10 @@ struct VerticalResponseInput {
   double exponent = 1.0;                            // n of eq (1) [-]
   double modulus = 0.0;  // kc/b* + kphi for nodes outside this step's patches, eq (4) [N/m^(n+2)]
   double cosThetaMax = 0.17364817766693041;  // cap of the surface slope on near-vertical faces (docs/equations.md §5)
+  // Soil that varies by node (a soil map): per window node its own exponent and modulus,
+  // replacing the two above (null: those everywhere).
+  const double* nodeExponent = nullptr;
+  const double* nodeModulus = nullptr;
 };
 
 class VerticalResponse {
@@ -57,6 +61,8 @@ class VerticalResponse {
     double w;      // its change across the cell: the ramp of the covered fraction [m]
     double zeta;   // sinkage below the undisturbed level at dz = 0 [m]
     double p0;     // pressure at dz = 0 [Pa] (0: from the modulus at the dz asked about)
+    double n;      // its soil's exponent [-]
+    double modulus;  // its soil's kc/b* + kphi [N/m^(n+2)]
   };
   double pressure(const Node& q, double dz) const;  // at next sinkage zeta - dz [Pa]
   // nodes_: those whose cell may be partly covered; covered_: those wholly covered at dz = 0
@@ -68,6 +74,8 @@ class VerticalResponse {
   double coveredDown_ = 0.0, zetaMin_ = 0.0;
   std::vector<double> s_;  // per window node: s, or -inf where the ray missed
   double cell_ = 0.0, n_ = 1.0, modulus_ = 0.0;
+  bool perNode_ = false;  // soil by node (VerticalResponseInput::nodeExponent)
+  bool mixedN_ = false;   // exponents differ across the window: no moment series
   double stiffness0_ = 0.0, pressureStiffness0_ = 0.0;
 };
 

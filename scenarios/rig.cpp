@@ -48,6 +48,8 @@ RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m),
     z_[k] = m.base.height(rig.startX + rig.wheelOffsets[k].x(), rig.wheelOffsets[k].y()) + rig.startZ;
   vz_.assign(nw, 0.0);
   response_.resize(nw);
+  nodeExponent_.resize(nw);
+  nodeModulus_.resize(nw);
   if (!rig.wheelPhases.empty() && rig.wheelPhases.size() != nw)
     throw std::invalid_argument("rig: one phase per wheel offset");
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));  // 137.5 deg
@@ -82,9 +84,25 @@ void RigRun::slide(std::size_t k, double Fz, double W, const BodyContact& c, dou
   in.velocity = Eigen::Vector3d(body.twist().linear.x(), body.twist().linear.y(), 0.0);  // dz is the slide's
   in.omega = body.twist().angular;
   in.reference = body.pose().position;
-  in.exponent = m_.soil.n;
-  const double b = std::max(c.bstar > 0.0 ? c.bstar : 0.5 * rig_.width, m_.soil.bMin);
-  in.modulus = std::max(0.0, kernels::bekkerModulus(m_.soil.kc, m_.soil.kphi, b));  // eq (4), gamma 1
+  // The soil under most of the footprint (a soil map; else the one soil).
+  const Soil& soil = soilOf(m_, c.soil);
+  in.exponent = soil.n;
+  const double b = std::max(c.bstar > 0.0 ? c.bstar : 0.5 * rig_.width, soil.bMin);
+  in.modulus = std::max(0.0, kernels::bekkerModulus(soil.kc, soil.kphi, b));  // eq (4), gamma 1
+  if (!m_.soilMap.uniform() && sc.nodeSoil.size() == sc.field.win.size()) {
+    // Each node's own soil (its top soil: what a node the body reaches next presses first).
+    std::vector<double>& ex = nodeExponent_[k];
+    std::vector<double>& mo = nodeModulus_[k];
+    ex.resize(sc.nodeSoil.size());
+    mo.resize(sc.nodeSoil.size());
+    for (std::size_t i = 0; i < sc.nodeSoil.size(); ++i) {
+      const Soil& si = soilOf(m_, sc.nodeSoil[i]);
+      ex[i] = si.n;
+      mo[i] = std::max(0.0, kernels::bekkerModulus(si.kc, si.kphi, std::max(b, si.bMin)));
+    }
+    in.nodeExponent = ex.data();
+    in.nodeModulus = mo.data();
+  }
   resp.build(sc.field, sc.pressure, in, reach);
   const double damping = 2.0 * rig_.zeta * std::sqrt(resp.pressureStiffness() * mass);
   const double a = mass / (dt * dt) + damping / dt;  // R = a dz - m v / dt + W - F(dz)
@@ -161,6 +179,14 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
     else
       slideWheel(0);
   }
+  if (!m_.soilMap.uniform()) {
+    s.soil = w_.contacts[0].soil;
+    const std::vector<SoilShare>& shares = w_.scratch[0].soilShares;
+    double total = 0.0;
+    for (const SoilShare& sh : shares) total += sh.force.z();
+    if (total > 0.0 && std::size_t(s.soil) < shares.size())
+      s.otherSoilShare = std::max(0.0, (total - shares[std::size_t(s.soil)].force.z()) / total);
+  }
   double soilTorque = 0.0;
   for (std::size_t k = 0; k < nw; ++k) {
     const BodyContact& c = w_.contacts[k];
@@ -187,7 +213,9 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
     // The drive torque is ramped in with the load: applied at once to a wheel that does not yet
     // carry its load, it would spin the wheel up to a large slip first.
     const double drive = rig_.spin == RigSpin::Torque ? rig_.driveTorque * W / share : 0.0;
-    const double D = double(nw) * rig_.radius * rig_.radius * m_.bodies[0].mu() * std::max(W, 1e-9) / m_.bodies[0].vEps();
+    double mu = m_.bodies[0].muOn(m_.soil);  // the largest on any soil: an upper bound of the slope
+    for (std::size_t k = 1; k < m_.soilMap.size(); ++k) mu = std::max(mu, m_.bodies[0].muOn(m_.soilMap[k].soil));
+    const double D = double(nw) * rig_.radius * rig_.radius * mu * std::max(W, 1e-9) / m_.bodies[0].vEps();
     omega_ += (drive + soilTorque) / (double(nw) * rig_.inertia / dt + D);
   }
   s.slip = omega_ > 0 ? 1.0 - rig_.speed * std::cos(rig_.slipAngle) / (omega_ * rig_.radius) : -1.0;

@@ -58,6 +58,11 @@ struct RigSample {
   // the axle's centre (+z) [N m]: the lateral force and the self-aligning moment.
   double lateralForce = 0.0;
   double aligningMoment = 0.0;
+  // With a soil map (Model::soilMap), the first wheel's: the soil under most of its footprint
+  // (index), and the share of its vertical force that the nodes of other soils carry (0 on
+  // one soil; > 0 while the footprint spans two).
+  int soil = 0;
+  double otherSoilShare = 0.0;
 };
 
 // Per wheel, per step (multi-wheel rigs).
@@ -114,6 +119,7 @@ class RigRun {
   void slide(std::size_t k, double Fz, double W, const BodyContact& c, double mass);
   std::vector<double> z_, vz_;  // [m], [m/s]
   std::vector<kernels::VerticalResponse> response_;  // per wheel: the next step's force against its move
+  std::vector<std::vector<double>> nodeExponent_, nodeModulus_;  // per wheel, a soil map's per-node soil
   std::vector<Eigen::Quaterniond> spin_;  // each wheel's turn about its axle (body y)
   Eigen::Quaterniond heading_;             // the slip angle's turn about +z
   Eigen::Vector3d axle_;                   // the wheels' axle direction, world

@@ -28,7 +28,10 @@ std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, con
   // One model with the rig's wheels for all cases; each case its own World.
   Model mw = m;
   mw.bodies.clear();
-  for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) mw.bodies.emplace_back("wheel", wheel.mesh, wheel.mu, wheel.vEps);
+  for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) {
+    mw.bodies.emplace_back("wheel", wheel.mesh, wheel.mu, wheel.vEps);
+    mw.bodies.back().setMuOfSoil(wheel.muOfSoil);
+  }
   tbb::parallel_for(std::size_t(0), sorted.size(), [&](std::size_t c) {
     World w = makeWorld(mw);
     RigSpec r = rig;

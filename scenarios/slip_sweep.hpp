@@ -40,6 +40,7 @@ struct SweepPoint {
 struct WheelSpec {
   TriangleMesh mesh;
   double mu = 0.5, vEps = 0.005;
+  bool muOfSoil = false;  // tan(phi) of the soil pressed (BodyModel::muOfSoil)
 };
 
 // Called once per case when its run ends, from the thread that ran it (cases run in
