@@ -224,6 +224,41 @@ def build():
     case("soil parameters", "file_is_directory", with_(PRESS, "soil", "."), ["directory"])
     case("soil parameters", "file_malformed", with_(PRESS, "soil", "soil.json"), ["soil.json", "malformed"],
          files={"soil.json": b'{"n": 0.6,'})
+    # --- soil maps ---------------------------------------------------------------------------
+    SOILMAP = with_(RIG, "soil_map", {"soils": {"b": dict(SOIL)},
+                                      "regions": [{"soil": "b", "polygon": [[0, -1], [1, -1], [1, 1]]}]})
+    case("soil maps", "unknown_region_soil", with_(SOILMAP, "soil_map.regions.0.soil", "c"),
+         ["'soil_map.regions[0].soil'", '"c"', "no such soil"])
+    case("soil maps", "polygon_two_vertices", with_(SOILMAP, "soil_map.regions.0.polygon", [[0, 0], [1, 0]]),
+         ["'soil_map.regions[0].polygon'", "at least 3"])
+    case("soil maps", "polygon_vertex_nan", with_(SOILMAP, "soil_map.regions.0.polygon.1", [1, "nan"]),
+         ["'soil_map.regions[0].polygon[1]'", "[x, y]"])
+    case("soil maps", "polygon_vertex_huge", with_(SOILMAP, "soil_map.regions.0.polygon.1", [1e300, 0]),
+         ["'soil_map.regions[0].polygon[1]'", "1e7 m"])
+    case("soil maps", "mapped_soil_bad_n", with_(SOILMAP, "soil_map.soils.b.n", 5),
+         ["'soil_map.soils.b.n'", "5"])
+    case("soil maps", "mapped_soil_file_missing", with_(SOILMAP, "soil_map.soils.b", "nope.json"),
+         ["nope.json", "cannot open"])
+    case("soil maps", "no_soils", with_(SOILMAP, "soil_map.soils", {}), ["'soil_map.soils'", "at least one"])
+    case("soil maps", "layer_over_unknown",
+         with_(SOILMAP, "soil_map.soils.b", {"soil": dict(SOIL), "thickness": 0.01, "over": "x"}),
+         ["'soil_map.soils.b.over'", '"x"'])
+    case("soil maps", "layer_thickness_negative",
+         with_(SOILMAP, "soil_map.soils.b", {"soil": dict(SOIL), "thickness": -0.01, "over": "default"}),
+         ["'soil_map.soils.b.thickness'", "-0.01"])
+    case("soil maps", "layer_loop",
+         with_(with_(SOILMAP, "soil_map.soils.b", {"soil": dict(SOIL), "thickness": 0.01, "over": "c"}),
+               "soil_map.soils.c", {"soil": dict(SOIL), "thickness": 0.01, "over": "b"}),
+         ["'soil_map.soils.", "loop"])
+    case("soil maps", "unknown_key", with_(SOILMAP, "soil_map.region", []), ["'soil_map.region'", "regions"])
+    RASTER = with_(SOILMAP, "soil_map.raster", {"file": "labels.asc", "labels": {"0": "default", "1": "b"}})
+    case("soil maps", "raster_missing", RASTER, ["labels.asc", "not found"])
+    case("soil maps", "raster_unlisted_label", RASTER, ["labels.asc", "'row 1 col 2'", "7", "not listed"],
+         files={"labels.asc": esri(values="0 7 1 0 0 1 1 1 0")})
+    case("soil maps", "raster_fractional_label", RASTER, ["labels.asc", "'row 3 col 3'", "0.5", "integer"],
+         files={"labels.asc": esri(values="0 1 1 0 0 1 1 1 0.5")})
+    case("soil maps", "raster_label_not_integer", with_(RASTER, "soil_map.raster.labels", {"one": "b"}),
+         ["'soil_map.raster.labels.one'", "integer"], files={"labels.asc": esri(values="0 1 1 0 0 1 1 1 0")})
     # --- meshes ------------------------------------------------------------------------------
     def mesh(name, filename, content, subs, extra=None):
         m = {"type": "file", "path": filename}
