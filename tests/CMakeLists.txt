@@ -33,6 +33,9 @@ add_test(NAME cli.rover_contract
 add_test(NAME cli.steering_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/steering_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.soil_map_contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/soil_map_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli.throughput_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/throughput_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
