@@ -17,6 +17,8 @@ kernels::ContactSoil contactSoil(const Soil& soil, double mu, double vEps) {
   s.vEps = vEps;
   s.bMin = soil.bMin;
   s.shearK = soil.shearK;
+  s.reloadK0 = soil.reloadK0;
+  s.reloadAu = soil.reloadAu;
   return s;
 }
 

@@ -31,6 +31,10 @@ struct DeformationOptions {
   double erosionMargin = 0.05;     // how far beyond a body's window erosion may reach [m]
   int erosionTile = 16;             // nodes per side of erosion's tiles (even, 2..64)
   bool trackRuts = false;          // remember which body last lowered each node (multi-pass)
+  // Compaction memory (docs/model.md): each node's consolidated level and the pressure it
+  // carried there; soil added above it is loose, soil below reloads (the soil's reload_k0,
+  // reload_au) before it yields again. Off: Bekker's law from the undisturbed surface.
+  bool compactionMemory = false;
 };
 
 struct ModelOptions {

@@ -25,6 +25,10 @@ void validateSoil(const Soil& s) {
   finite("repose", s.repose * deg);
   finite("b_min", s.bMin);
   finite("K", s.shearK);
+  finite("reload_k0", s.reloadK0);
+  finite("reload_au", s.reloadAu);
+  if (!(s.reloadK0 >= 0.0)) throwParameter("reload_k0", formatValue(s.reloadK0), "reloading stiffness k0 must be >= 0 Pa/m");
+  if (!(s.reloadAu >= 0.0)) throwParameter("reload_au", formatValue(s.reloadAu), "reloading stiffness A_u must be >= 0 Pa/m^2");
   if (!(s.n > 0.0 && s.n <= 3.0)) throwParameter("n", formatValue(s.n), "sinkage exponent must be in (0, 3]");
   if (!(s.kphi > 0.0)) throwParameter("kphi", formatValue(s.kphi), "frictional modulus must be > 0");
   if (!(s.c >= 0.0)) throwParameter("c", formatValue(s.c), "cohesion must be >= 0 Pa");

@@ -14,6 +14,11 @@ struct Soil {
   double repose = 0.0;   // angle of repose [rad], default phi
   double bMin = 0.02;    // smallest plate size for Bekker's law [m], > 0
   double shearK = 0.01;  // Janosi-Hanamoto shear modulus K [m] (extension only), > 0
+  // Unloading and reloading (compaction memory, docs/model.md): Wong's repetitive-loading
+  // stiffness k_u = k0 + A_u z_u, z_u the sinkage the soil was pressed to. Both 0: rigid
+  // reloading (the soil answers at its old pressure as soon as it is touched again).
+  double reloadK0 = 0.0;  // k0 [Pa/m], >= 0
+  double reloadAu = 0.0;  // A_u [Pa/m^2], >= 0
 };
 
 // Throws ParameterError naming the parameter (n, kc, kphi, c, phi, repose, b_min, K) and its

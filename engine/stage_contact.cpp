@@ -78,8 +78,23 @@ void contactForces(const Model& m, World& w, std::size_t b) {
       }
     shear = {&s.shearBefore, &s.shearAfter, w.dt};
   }
+  kernels::Consolidation memory;
+  const bool remembers = m.options.deformation.compactionMemory;
+  if (remembers) {
+    // Each footprint node's consolidated level and pressure (untouched: the undisturbed surface, 0 Pa).
+    s.memLevel.resize(n);
+    s.memPressure.resize(n);
+    s.memModulus.resize(n);
+    const kernels::Window& win = s.field.win;
+    for (std::uint32_t k : s.patches.order) {
+      const std::int64_t i = win.i0 + win.li(k), j = win.j0 + win.lj(k);
+      s.memLevel[k] = s.field.h0[k] + HeightField::toMetres(w.compaction.level.get(i, j));
+      s.memPressure[k] = w.compaction.pressureAt(i, j);
+    }
+    memory = {s.memLevel.data(), s.memPressure.data(), s.memModulus.data()};
+  }
   out.contact = kernels::contactForces(s.field, s.patches, s.gamma, soil, m.options.contact, motion, s.pressure,
-                                       s.force, shear, mapped ? &columns : nullptr);
+                                       s.force, shear, mapped ? &columns : nullptr, remembers ? &memory : nullptr);
   if (mapped) {
     // What each soil's nodes carried, and the soil under most of the footprint.
     s.soilShares.assign(m.soilMap.size(), SoilShare{});

@@ -51,9 +51,20 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
   s.removed.assign(n, 0);
   s.lowered.assign(n, 0);
   std::int64_t removedTotal = 0;
+  const bool remembers = m.options.deformation.compactionMemory;
+  const bool mapped = !m.soilMap.uniform() && s.nodeSoil.size() == n;
   for (std::size_t k = 0; k < n; ++k) {
     if (!s.field.inside[k]) continue;
-    const double below = s.field.zb[k] - s.field.h0[k];  // the body's depth under the base [m]
+    double below = s.field.zb[k] - s.field.h0[k];  // the body's depth under the base [m]
+    if (remembers && s.field.label[k] >= 0 && s.pressure[k] > 0.0 && s.memModulus[k] > 0.0) {
+      // Compaction memory: the soil keeps the elastic part p / k_u of its compression (it
+      // springs back by that when the body leaves), so it is lowered to the body plus that;
+      // k_u from the pressure as it will be stored, as the contact will find it next step.
+      const Soil& soil = soilOf(m, mapped ? s.nodeSoil[k] : 0);
+      const double pc = s.pressure[k];
+      const double ku = soil.reloadK0 + soil.reloadAu * std::pow(pc / s.memModulus[k], 1.0 / soil.n);
+      if (ku > 0.0) below += pc / ku;
+    }
     if (!(std::abs(below) < HeightField::kRange))
       throwRun(m.bodies[b].name(), w.time,
                "would press the soil at (" + formatValue(win.x(int(k % std::size_t(win.nx)))) + ", " +
@@ -118,9 +129,17 @@ void commitDisplacement(const Model& m, World& w, std::size_t b) {
   if (s.removedTotal == 0) return;
   const kernels::Window& win = s.field.win;
   const bool ruts = m.options.deformation.trackRuts;
+  const bool remembers = m.options.deformation.compactionMemory;
   for (std::size_t c = 0; c < s.changes.size(); ++c) {
     const BodyScratch::NodeChange& ch = s.changes[c];
     const std::int64_t i = win.i0 + win.li(std::size_t(ch.k)), j = win.j0 + win.lj(std::size_t(ch.k));
+    if (remembers && c >= s.depositChanges && ch.units < w.compaction.level.get(i, j)) {
+      // Pressed below its consolidated level: that is its new one, with the pressure it carried.
+      const std::size_t k = std::size_t(ch.k);
+      const double p = s.field.label[k] >= 0 ? s.pressure[k] : 0.0;
+      w.compaction.level.set(i, j, ch.units);
+      if (p > w.compaction.pressureAt(i, j)) w.compaction.setPressure(i, j, p);
+    }
     if (ruts) {
       if (c < s.depositChanges)
         w.ruts.added(i, j, ch.amount);

@@ -3,6 +3,7 @@
 // and twists, per-body scratch reused every step, and what the last step measured.
 #include <tbb/partitioner.h>
 
+#include <bit>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct BodyScratch {
   std::vector<double> soilThickness;
   std::vector<std::uint8_t> soilBelow;
   std::vector<SoilShare> soilShares;
+  // Compaction memory: each footprint node's consolidated level [m] and pressure [Pa] as the
+  // step found them, and the modulus gamma (kc/b* + kphi) its pressure used.
+  std::vector<double> memLevel, memPressure, memModulus;
   kernels::FootprintField field;
   kernels::PatchSet patches;
   std::vector<double> gamma, pressure;
@@ -160,6 +164,19 @@ struct RutLedger {
   std::uint64_t memoryBytes() const { return owner.memoryBytes() + pending.memoryBytes(); }
 };
 
+// Compaction memory (ModelOptions::deformation.compactionMemory): per node the consolidated
+// level h_c as an offset from the base [units] (0 where no body pressed below the base: the
+// undisturbed surface), and the largest pressure it carried there [Pa] (a double's bits, so
+// that the contact finds exactly what the displacement kept). Sparse: only nodes a body
+// lowered hold a value.
+struct CompactionMemory {
+  NodeGrid<std::int32_t> level;
+  NodeGrid<std::int64_t> pressure;
+  double pressureAt(std::int64_t i, std::int64_t j) const { return std::bit_cast<double>(pressure.get(i, j)); }
+  void setPressure(std::int64_t i, std::int64_t j, double p) { pressure.set(i, j, std::bit_cast<std::int64_t>(p)); }
+  std::uint64_t memoryBytes() const { return level.memoryBytes() + pressure.memoryBytes(); }
+};
+
 struct World {
   HeightField terrain;                // the soil's height field: offsets from the base surface
   std::vector<BodyState> bodies;      // one per Model::bodies entry: pose, twist, derived bounds
@@ -169,6 +186,7 @@ struct World {
   double dt = 0.0;                    // the current step [s]
   ErosionState erosion;
   RutLedger ruts;
+  CompactionMemory compaction;
   double displacedTotal = 0.0;        // [m^3] over all steps
   double depositedTotal = 0.0;        // [m^3] over all steps
   double erodedMovedTotal = 0.0;      // [m^3] moved by erosion over all steps

@@ -412,6 +412,7 @@ ModelOptions readOptions(const JsonNode& o) {
   if (opt.deformation.erosionTile % 2 != 0)
     throwInput(o.file, o.field("erosion_tile"), std::to_string(opt.deformation.erosionTile), "must be even");
   opt.deformation.trackRuts = o.boolean("track_ruts", false);
+  opt.deformation.compactionMemory = o.boolean("compaction_memory", false);
   if (opt.deformation.erosionMargin < 0)
     throwInput(o.file, o.field("erosion_margin"), formatValue(opt.deformation.erosionMargin), "must be >= 0 m");
   return opt;

@@ -20,6 +20,8 @@ SoilRecord readSoil(const JsonNode& node) {
   s.repose = node.number("repose", s.phi / rad) * rad;
   s.bMin = node.number("b_min", s.bMin);
   s.shearK = node.number("K", s.shearK);
+  s.reloadK0 = node.number("reload_k0", 0.0);
+  s.reloadAu = node.number("reload_au", 0.0);
   r.source = node.string("source", "");
   r.confidence = node.string("confidence", "");
   withSource(node.file, node.path.empty() ? "" : node.path + ".", [&] { validateSoil(s); });

@@ -49,10 +49,34 @@ double layeredPressure(const SoilColumns& col, std::uint8_t top, double b, doubl
   }
 }
 
+double consolidatedPressure(double modulus, double n, double k0, double au, double zc, double h, double h0, double hc,
+                            double pc, double& reloadStiffness) {
+  reloadStiffness = 0.0;
+  if (!(zc < h) || !(modulus > 0.0)) return 0.0;
+  const double level = std::min(hc, h);  // soil eroded below its consolidated level: what is left is consolidated
+  if (zc >= level) return modulus * std::pow(h - zc, n);  // only loose soil pressed: its own virgin law
+  const double loose = h > level ? modulus * std::pow(h - level, n) : 0.0;
+  const double d = level - zc;  // into the consolidated soil [m]
+  (void)h0;
+  // The sinkage it was pressed to, as the virgin curve carries pc (the equivalent sinkage:
+  // the same z_u the displacement used when it kept the elastic part, whatever b* is now).
+  const double zu = pc > 0.0 ? std::pow(pc / modulus, 1.0 / n) : 0.0;
+  const double ku = k0 + au * zu;  // Wong's reloading stiffness [Pa/m]
+  reloadStiffness = ku;
+  double p;
+  if (ku > 0.0 && ku * d < pc) {
+    p = ku * d;  // reloading, below its old pressure
+  } else {
+    // Past its old pressure: yielding on along Bekker's law, from the sinkage that carries pc.
+    p = modulus * std::pow(zu + d - (ku > 0.0 ? pc / ku : 0.0), n);
+  }
+  return std::max(loose, p);
+}
+
 ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
                             const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
                             std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force,
-                            const ShearDisplacement& shear, const SoilColumns* columns) {
+                            const ShearDisplacement& shear, const SoilColumns* columns, const Consolidation* memory) {
   const bool janosi = sw.frictionModel == FrictionModel::JanosiHanamoto && shear.previous && shear.current;
   ContactResult out;
   const Window& w = f.win;
@@ -70,9 +94,19 @@ ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const s
             const Eigen::Vector3d& nu = f.ncell[n];
             const double z = f.h0[n] - f.zcell[n];  // sinkage below the undisturbed level, §4
             // The soil pressed: the scene's, or the node's own layer at this sinkage.
-            std::uint8_t layer = 0;
-            const double p = columns ? layeredPressure(*columns, columns->top[n], patch.bstar, gamma[n], z, layer)
-                                     : std::max(0.0, bekkerPressure(gamma[n] * modulus, z, soil.n));  // eq (4)
+            std::uint8_t layer = columns ? columns->top[n] : 0;
+            double p;
+            if (memory) {
+              const ContactSoil& top = columns ? columns->soils[layer] : soil;
+              const double mod = gamma[n] * bekkerModulus(top.kc, top.kphi, std::max(patch.bstar, top.bMin));
+              if (memory->modulus) memory->modulus[n] = mod;
+              double ku;
+              p = consolidatedPressure(mod, top.n, top.reloadK0, top.reloadAu, f.zcell[n], f.h[n], f.h0[n],
+                                       memory->level[n], memory->pressure[n], ku);
+            } else {
+              p = columns ? layeredPressure(*columns, columns->top[n], patch.bstar, gamma[n], z, layer)
+                          : std::max(0.0, bekkerPressure(gamma[n] * modulus, z, soil.n));  // eq (4)
+            }
             const ContactSoil& here = columns ? columns->soils[layer] : soil;
             pressure[n] = p;
             const double as = a / std::max(std::abs(nu.z()), here.cosThetaMax);  // body surface area, §5

@@ -20,6 +20,8 @@ struct ContactSoil {
   double bMin = 0.02;     // smallest plate size in Bekker's law [m]
   double cosThetaMax = 0.17364817766693041;  // cos 80 deg: cap of as_i on near-vertical faces
   double shearK = 0.01;   // Janosi-Hanamoto shear deformation modulus K [m]
+  double reloadK0 = 0.0;  // reloading stiffness k_u = k0 + A_u z_u: k0 [Pa/m] (compaction memory)
+  double reloadAu = 0.0;  // A_u [Pa/m^2] (both 0: rigid reloading)
 };
 
 enum class PressureDirection { Normal, Vertical };
@@ -64,6 +66,26 @@ struct SoilColumns {
 double layeredPressure(const SoilColumns& col, std::uint8_t top, double b, double gamma, double z,
                        std::uint8_t& layer);
 
+// Compaction memory (docs/model.md, "Compaction memory"): per window node, the consolidated
+// level h_c, the lowest a body has pressed it to [m, absolute height], and the pressure it
+// carried there p_c [Pa]. Soil above h_c (deposited or eroded onto it since) is loose.
+struct Consolidation {
+  const double* level = nullptr;     // h_c per window node [m]
+  const double* pressure = nullptr;  // p_c per window node [Pa]
+  double* modulus = nullptr;         // out: per footprint node, the gamma (kc/b* + kphi) its pressure used
+};
+
+// Pressure [Pa] of a node with memory, the body's surface at zc over it [m], its surface h,
+// undisturbed height h0, consolidated level hc [m] and pressure pc [Pa]; modulus gamma (kc/b* +
+// kphi) [N/m^(n+2)]. Loose soil above hc presses with Bekker's law from its own top,
+// modulus (h - zc)^n; below hc the consolidated soil reloads along k_u d (d = hc - zc,
+// k_u = k0 + A_u z_u, z_u = (pc / modulus)^(1/n) the sinkage at which the virgin curve carries
+// pc) until it carries pc, then yields along Bekker's law on from z_u; the larger of the two (the loose layer pressed
+// through carries its full pressure on). A node never pressed (hc = h0, pc = 0) and no
+// loose soil: Bekker's law with z = h0 - zc, eq (4). reloadStiffness receives k_u (0: rigid).
+double consolidatedPressure(double modulus, double n, double k0, double au, double zc, double h, double h0, double hc,
+                            double pc, double& reloadStiffness);
+
 struct BodyMotion {
   Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // moment reference point, world [m]
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();   // of the reference point [m/s]
@@ -83,10 +105,12 @@ struct ContactResult {
 
 // gamma: centrality weight per node (window-indexed). Writes pressure [Pa] and force [N]
 // per node (window-indexed) for the nodes of ps.order. columns: soil by node (null: `soil`
-// everywhere; given, `soil` only counts the patches clamped at its b_min).
+// everywhere; given, `soil` only counts the patches clamped at its b_min). memory: compaction
+// memory (null: none); with it each node presses its top soil (layers are not followed).
 ContactResult contactForces(const FootprintField& f, const PatchSet& ps, const std::vector<double>& gamma,
                             const ContactSoil& soil, const ContactSwitches& sw, const BodyMotion& motion,
                             std::vector<double>& pressure, std::vector<Eigen::Vector3d>& force,
-                            const ShearDisplacement& shear = {}, const SoilColumns* columns = nullptr);
+                            const ShearDisplacement& shear = {}, const SoilColumns* columns = nullptr,
+                            const Consolidation* memory = nullptr);
 
 }  // namespace scm::kernels
