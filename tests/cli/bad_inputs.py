@@ -212,7 +212,7 @@ def build():
     # --- soil parameters ---------------------------------------------------------------------
     for key, values in [("n", [0, -1, 4]), ("kc", [-1e9, -1e7, 1e300]), ("kphi", [0, -1, 1e300]),
                         ("c", [-1, 1e12]), ("phi", [90, -5, 120]), ("repose", [95, -1]), ("b_min", [0, -0.02, 5]),
-                        ("K", [0, -0.01, 10])]:
+                        ("K", [0, -0.01, 10]), ("reload_k0", [-1]), ("reload_au", [-1e9])]:
         for v in values:
             case("soil parameters", "%s_%g" % (key, v), with_(PRESS, "soil." + key, v), ["'soil." + key + "'"])
     soil_file = dict(SOIL, kphi=-1)

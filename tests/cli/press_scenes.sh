@@ -49,6 +49,17 @@ if name == "multipass":
         assert x["total_displaced_from_ruts"] <= w[k - 1]["total_refill_onto_rut"], (x, w[k - 1])
         assert x["rolling_resistance"] < w[0]["rolling_resistance"], (x, w[0])
     print("multipass wheels:", [(x["name"], x["displaced_volume"], x["refill_volume"], round(x["rolling_resistance"], 3)) for x in w])
+if name == "multipass-deposition":
+    # Deposition on and compaction memory: the soil the wheels heap and the refill are loose,
+    # so the followers meet less rolling resistance than the first wheel (issue 12's contract:
+    # "wheels" as in the multipass scene).
+    w = s["wheels"]
+    assert [x["name"] for x in w] == ["wheel1", "wheel2", "wheel3"], w
+    for x in w:
+        assert {"displaced_volume", "refill_volume", "rolling_resistance", "sinkage"} <= set(x), x
+    for x in w[1:]:
+        assert x["rolling_resistance"] < w[0]["rolling_resistance"], (x, w[0])
+    print("multipass with deposition, rolling resistance:", [round(x["rolling_resistance"], 3) for x in w])
 if name == "probe-10km-terrain":
     assert t["nodes"] == [1000001, 1000001]
     assert t["memory_bytes"] < 4 << 20, t
