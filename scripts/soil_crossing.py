@@ -7,6 +7,11 @@ width), prints the table docs/model.md quotes and, with --plot PNG, draws sinkag
 About 5 s on this machine.
 
     /usr/bin/python3 scripts/soil_crossing.py --out out/soil-crossing --plot docs/img/soil-crossing.png
+
+--cost N: also what a soil map costs when it lays nothing under the wheel (the crossing scene
+with its polygon moved off the terrain: the same numbers as dry sand alone), each run N times
+interleaved, the fastest kept: the contact stage and the step in microseconds (1 thread). Time
+it on a quiet machine.
 """
 import argparse
 import copy
@@ -34,6 +39,7 @@ def main():
     ap.add_argument("--scm", default=os.path.join(ROOT, "build", "scm"))
     ap.add_argument("--out", required=True)
     ap.add_argument("--plot", help="PNG to draw")
+    ap.add_argument("--cost", type=int, default=0, metavar="N", help="time the map's lookups, N runs each")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     base = load_scene("wheel-soil-crossing")
@@ -72,6 +78,25 @@ def main():
         print(f"| {tag} | {1e3 * mean(runs[tag], 0.1, 0.3):.3f} | {1e3 * mean(runs[tag], 0.6, 0.85):.3f} |")
     print(f"transition 10-90 %: x {x10:.3f} to {x90:.3f} m ({1e3 * (x90 - x10):.0f} mm); the footprint spans both soils "
           f"for x {min(spanning):.3f} to {max(spanning):.3f} m")
+    if args.cost:
+        far = copy.deepcopy(base)
+        far["soil_map"]["regions"][0]["polygon"] = [[10, 10], [11, 10], [11, 11], [10, 11]]
+        best = {}
+        for _ in range(args.cost):
+            for tag, scene in (("map-off-terrain", far), ("dry-sand", alone_dry)):
+                summary, _, _ = run_scene(args.scm, scene, args.out, "cost-" + tag, "soil_crossing")
+                t = summary["timing"]
+                step, contact = 1e6 * t["wall_seconds"] / t["steps"], 1e6 * t["stages"]["contact"] / t["steps"]
+                old = best.get(tag)
+                if old is None or step < old[0]:
+                    best[tag] = (step, contact, summary["sweep"][0]["sinkage"])
+        assert best["map-off-terrain"][2] == best["dry-sand"][2], best  # the same physics
+        print("| run | step [µs] | contact stage [µs] |")
+        print("|---|---|---|")
+        for tag, (step, contact, _) in best.items():
+            print(f"| {tag} | {step:.1f} | {contact:.2f} |")
+        result["cost_us_per_step"] = {k: {"step": v[0], "contact": v[1]} for k, v in best.items()}
+        json.dump(result, open(os.path.join(args.out, "soil_crossing.json"), "w"), indent=1)
     if args.plot:
         import matplotlib
         matplotlib.use("Agg")
