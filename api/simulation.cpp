@@ -52,6 +52,26 @@ int Simulation::addBody(const std::string& name, TriangleMesh mesh, double mu, d
   return int(scm::addBody(*model_, *world_, BodyModel(name, std::move(mesh), mu, vEps)));
 }
 
+int Simulation::addSoil(const std::string& label, const Soil& soil, double thickness, int over) {
+  if (over < 0 || std::size_t(over) >= model_->soilMap.size())
+    throwInput("Simulation", "soils['" + label + "'].over", std::to_string(over),
+               "no such soil (" + std::to_string(model_->soilMap.size()) + " so far, 0 the simulation's own)");
+  MappedSoil s{label, soil, thickness, std::uint8_t(over)};
+  return int(withSource("Simulation", "soils['" + label + "'].", [&] { return model_->soilMap.addSoil(s); }));
+}
+
+void Simulation::laySoil(int soil, const std::vector<Eigen::Vector2d>& polygon) {
+  if (soil < 0 || std::size_t(soil) >= model_->soilMap.size())
+    throwInput("Simulation", "laySoil.soil", std::to_string(soil),
+               "no such soil (" + std::to_string(model_->soilMap.size()) + " so far, 0 the simulation's own)");
+  SoilPolygon p;
+  p.soil = std::uint8_t(soil);
+  p.vertices = polygon;
+  withSource("Simulation", "laySoil.", [&] { model_->soilMap.addPolygon(std::move(p)); });
+}
+
+int Simulation::soilAt(double x, double y) const { return model_->soilMap.at(x, y); }
+
 const BodyState& Simulation::checked(int body) const {
   if (body < 0 || std::size_t(body) >= world_->bodies.size())
     throwInput("Simulation", "body", std::to_string(body),

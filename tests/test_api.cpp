@@ -95,3 +95,34 @@ TEST(Api, ABaseFromAGeoTiffIsTheSurfaceBeforeAnyContact) {
 }
 
 }  // namespace
+
+TEST(Api, SoilMapsLayASoilThatCarriesTheSameWheelHigher) {
+  // The same wheel pressed with the same force path on dry sand and on LETE sand laid by a
+  // polygon under it: on the stiffer soil it carries more at the same depth.
+  const scm::Soil lete = scm::Simulation::readSoil(SCM_SOURCE_DIR "/datasets/soils/lete-sand.json");
+  double fz[2];
+  for (int mapped = 0; mapped < 2; ++mapped) {
+    scm::Simulation sim(drySand(), kTerrain);
+    if (mapped) {
+      const int s = sim.addSoil("lete", lete);
+      EXPECT_EQ(s, 1);
+      sim.laySoil(s, {{-0.2, -0.1}, {0.2, -0.1}, {0.2, 0.1}, {-0.2, 0.1}});
+      EXPECT_EQ(sim.soilAt(0.0, 0.0), 1);
+      EXPECT_EQ(sim.soilAt(0.3, 0.0), 0);
+    }
+    const int wheel = sim.addBody("wheel", scm::makeWheel(0.15, 0.1, 360, 10));
+    for (int k = 1; k <= 10; ++k) {
+      sim.setPose(wheel, {0.0, 0.0, 0.15 - 0.001 * k}, Eigen::Quaterniond::Identity());
+      sim.step(0.01);
+    }
+    fz[mapped] = sim.wrench(wheel).force.z();
+  }
+  EXPECT_GT(fz[1], 2.0 * fz[0]);
+  scm::Simulation sim(drySand(), kTerrain);
+  EXPECT_TRUE(contains(inputErrorOf([&] { sim.addSoil("x", lete, 0.01, 3); }), "soils['x'].over"));
+  scm::Soil bad = lete;
+  bad.n = 7;
+  EXPECT_TRUE(contains(inputErrorOf([&] { sim.addSoil("bad", bad); }), "soils['bad'].n"));
+  EXPECT_TRUE(contains(inputErrorOf([&] { sim.laySoil(0, {{0, 0}, {1, 0}}); }), "laySoil.polygon"));
+  EXPECT_TRUE(contains(inputErrorOf([&] { sim.laySoil(5, {{0, 0}, {1, 0}, {1, 1}}); }), "laySoil.soil"));
+}

@@ -64,6 +64,15 @@ class Simulation {
   void setPose(int body, const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation);
   void setTwist(int body, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular);
 
+  // Soil maps (docs/model.md, "Soil maps"): a named soil, optionally a layer `thickness` [m]
+  // thick over soil `over` (0: the simulation's own soil); returns its index (1, 2, ...).
+  // laySoil lays soil `soil` (0: the simulation's own) over a polygon of world x, y [m]; later
+  // polygons lie over earlier ones. InputError for a soil out of range, an unknown index, a
+  // polygon of fewer than 3 vertices or a non-finite vertex.
+  int addSoil(const std::string& label, const Soil& soil, double thickness = 0.0, int over = 0);
+  void laySoil(int soil, const std::vector<Eigen::Vector2d>& polygon);
+  int soilAt(double x, double y) const;  // the soil index there
+
   void step(double dt);  // [s]: footprints, forces, displacement, deposition, erosion
   BodyWrench wrench(int body) const;
 
