@@ -111,6 +111,23 @@ GDAL reads as the base surface. Per step: set_pose, set_twist, step(dt), then wr
           },
           py::arg("body"), py::arg("position"), py::arg("quaternion") = std::array<double, 4>{1, 0, 0, 0},  // a list: no numpy at import
           "position [m]; quaternion (w, x, y, z), body to world.")
+      .def(
+          "add_soil",
+          [](scm::Simulation& s, const std::string& label, const std::string& soil, double thickness, int over) {
+            return s.addSoil(label, scm::Simulation::readSoil(soil), thickness, over);
+          },
+          py::arg("label"), py::arg("soil"), py::arg("thickness") = 0.0, py::arg("over") = 0,
+          "A soil file laid by lay_soil (docs/model.md, 'Soil maps'), optionally a layer thickness [m] "
+          "over soil `over` (0: the simulation's own); returns its index.")
+      .def(
+          "lay_soil",
+          [](scm::Simulation& s, int soil, const std::vector<std::array<double, 2>>& polygon) {
+            std::vector<Eigen::Vector2d> v;
+            for (const auto& p : polygon) v.emplace_back(p[0], p[1]);
+            s.laySoil(soil, v);
+          },
+          py::arg("soil"), py::arg("polygon"), "Lays soil `soil` over a polygon of (x, y) vertices [m].")
+      .def("soil_at", &scm::Simulation::soilAt, py::arg("x"), py::arg("y"), "The soil index at (x, y) [m].")
       .def("set_twist", &scm::Simulation::setTwist, py::arg("body"), py::arg("linear"),
            py::arg("angular") = std::array<double, 3>{0, 0, 0}, "linear [m/s] of the reference point, angular [rad/s].")
       .def("step", &scm::Simulation::step, py::arg("dt"), py::call_guard<py::gil_scoped_release>(), "One step of dt [s].")

@@ -49,6 +49,26 @@ def test_a_plate_from_numpy_arrays_sinks_and_leaves_its_imprint():
     assert sim.time == pytest.approx(0.1)
 
 
+def test_a_soil_laid_by_a_polygon_carries_the_plate_higher():
+    lete = os.path.join(SOURCE, "datasets", "soils", "lete-sand.json")
+    forces = []
+    for mapped in (False, True):
+        sim = scm.Simulation(SOIL, spacing=0.005, size=(0.4, 0.4), origin=(-0.2, -0.2), deposition=False, erosion=False)
+        if mapped:
+            s = sim.add_soil("lete", lete)
+            sim.lay_soil(s, [(-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)])
+            assert sim.soil_at(0.0, 0.0) == s == 1 and sim.soil_at(0.15, 0.0) == 0
+        v, t = plate()
+        body = sim.add_body("plate", v, t)
+        for k in range(1, 6):
+            sim.set_pose(body, (0.0, 0.0, -0.001 * k))
+            sim.step(0.01)
+        forces.append(sim.wrench(body)["force"][2])
+    assert forces[1] > 2 * forces[0]
+    with pytest.raises(scm.InputError, match="laySoil.polygon"):
+        sim.lay_soil(1, [(0, 0), (1, 0)])
+
+
 def scm_soil():
     import json
     return json.load(open(SOIL))
