@@ -302,26 +302,6 @@ void runRigScene(SceneRun& run) {
     }
     summary["soil_map"] = cases;
   }
-  if (!soilMap.uniform()) {
-    // Per case (in slip order), per soil of the map.
-    nlohmann::json cases = nlohmann::json::array();
-    for (std::size_t c = 0; c < caseSlips.size(); ++c) {
-      nlohmann::json soils = nlohmann::json::array();
-      for (std::size_t k = 0; k < soilMap.size(); ++k) {
-        const SoilTally& t = tallies[c][k];
-        const double n = double(std::max<std::size_t>(t.steps, 1));
-        soils.push_back({{"soil", labels[k]},
-                         {"name", scm::soilOf(scene.model, k).name},
-                         {"steps", t.steps},
-                         {"steps_spanning_two_soils", t.spanning},
-                         {"mean_sinkage", t.sinkage / n},
-                         {"mean_vertical_force", t.verticalForce / n},
-                         {"mean_other_soil_force_share", t.otherShare / n}});
-      }
-      cases.push_back({{"slip", caseSlips[c]}, {"soils", soils}});
-    }
-    summary["soil_map"] = cases;
-  }
   summary["terrain"] = {
       {"touched_nodes", touchedNodes},
       {"bytes", terrainBytes},

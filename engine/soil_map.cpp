@@ -82,7 +82,7 @@ std::uint8_t SoilMap::at(double x, double y) const {
   return 0;
 }
 
-void SoilMap::fill(const kernels::Window& w, std::vector<std::uint8_t>& out) const {
+void SoilMap::fill(const kernels::Window& w, std::vector<std::uint8_t>& out, std::vector<double>& xs) const {
   out.assign(w.size(), 0);
   if (uniform() || w.size() == 0) return;
   if (!raster_.soil.empty())
@@ -98,7 +98,6 @@ void SoilMap::fill(const kernels::Window& w, std::vector<std::uint8_t>& out) con
     }
   // Polygons in order, each over what is laid so far: per row, the crossings of its edges
   // with the row, sorted; nodes between the 2k-th and the (2k+1)-th are inside.
-  std::vector<double> xs;
   for (const SoilPolygon& p : polygons_) {
     if (p.hi.x() < w.x(0) || p.lo.x() > w.x(w.nx - 1)) continue;
     for (int lj = 0; lj < w.ny; ++lj) {

@@ -62,8 +62,9 @@ class SoilMap {
   // The soil index at world (x, y) [m].
   std::uint8_t at(double x, double y) const;
   // at() for every node of window w (node (li, lj) at (x0 + (i0 + li) d, y0 + (j0 + lj) d)),
-  // row-major into out (resized). Polygons are tested only on the rows their bounds reach.
-  void fill(const kernels::Window& w, std::vector<std::uint8_t>& out) const;
+  // row-major into out (resized). Polygons are tested only on the rows their bounds reach;
+  // crossings is the caller's scratch (reused: nothing allocated once it has grown).
+  void fill(const kernels::Window& w, std::vector<std::uint8_t>& out, std::vector<double>& crossings) const;
   // The soil that a node of top soil `top` presses at sinkage z [m] below its undisturbed
   // surface: the layer whose depths hold z.
   std::uint8_t atDepth(std::uint8_t top, double z) const;

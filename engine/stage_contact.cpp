@@ -49,7 +49,7 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   const bool mapped = !m.soilMap.uniform();
   kernels::SoilColumns columns;
   if (mapped) {
-    m.soilMap.fill(s.field.win, s.nodeSoil);
+    m.soilMap.fill(s.field.win, s.nodeSoil, s.soilCrossings);
     const std::size_t ns = m.soilMap.size();
     s.soils.resize(ns);
     s.soilThickness.resize(ns);

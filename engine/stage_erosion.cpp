@@ -97,10 +97,11 @@ class TerrainSource final : public kernels::ErosionSource {
     block.d = g.spacing;
     block.i0 = ti * tile_ - 1, block.j0 = tj * tile_ - 1;
     block.x0 = g.x(block.i0), block.y0 = g.y(block.j0);
-    m_.soilMap.fill(block, *soilBlock);
+    m_.soilMap.fill(block, *soilBlock, *soilCrossings);
     std::copy(soilBlock->begin(), soilBlock->end(), soil);
   }
   std::vector<std::uint8_t>* soilBlock = nullptr;  // the block's soils (the group's buffer)
+  std::vector<double>* soilCrossings = nullptr;    // the map's fill scratch (the group's)
 
  private:
   const Model& m_;
@@ -321,6 +322,7 @@ void erodeSoil(const Model& m, World& w) {
     ErosionState::Group& G = e.groups[g];
     TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow, G.baseCache);
     source.soilBlock = &G.soilBlock;
+    source.soilCrossings = &G.soilCrossings;
     G.report = kernels::relax(G.scratch.tiles, sd, source, HeightField::kUnit, opt);
     // The nodes that changed, listed by the thread that relaxed them: the write-back, on one
     // thread, reads only this list.

@@ -48,6 +48,7 @@ struct BodyScratch {
   // Soil maps (Model::soilMap not uniform): each window node's top soil, this body's contact
   // parameters per soil, and what each soil's nodes carried this step.
   std::vector<std::uint8_t> nodeSoil;
+  std::vector<double> soilCrossings;  // the map's fill scratch
   std::vector<kernels::ContactSoil> soils;
   std::vector<double> soilThickness;
   std::vector<std::uint8_t> soilBelow;
@@ -117,6 +118,7 @@ struct ErosionState {
     std::vector<std::int64_t> block;   // one tile's offsets as read [units]
     std::vector<double> baseRow;       // one row of a tile's base heights [m]
     std::vector<std::uint8_t> soilBlock;  // one tile's soils (a soil map)
+    std::vector<double> soilCrossings;    // scratch for laying them
     BaseTileCache baseCache;           // base heights [units] of the tiles it loaded lately
     kernels::ErosionReport report;     // what its relaxation did this step
     std::vector<Change> changes;       // the nodes it changed this step, in tile order

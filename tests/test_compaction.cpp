@@ -97,7 +97,9 @@ TEST(Compaction, APlateLoadedUnloadedAndReloadedFollowsAHysteresisLoop) {
   for (int z = kFirst - 1; z >= kLifted; --z) {
     EXPECT_EQ(F0[1][z], 0.0) << "depth " << z;
     EXPECT_LE(F[1][z], (z + 1 < kFirst ? F[1][z + 1] : F1) + 1e-9) << "depth " << z;
-    if (F[1][z] > 0) EXPECT_LT(F[1][z], F[0][z]) << "depth " << z;
+    if (F[1][z] > 0) {
+      EXPECT_LT(F[1][z], F[0][z]) << "depth " << z;
+    }
   }
   const double Fmid = F[1][kFirst - 10];  // 1 mm up
   EXPECT_GT(Fmid, 0.05 * F1);
@@ -109,9 +111,8 @@ TEST(Compaction, APlateLoadedUnloadedAndReloadedFollowsAHysteresisLoop) {
     EXPECT_LE(F[2][z], F1 * 1.001) << "depth " << z;
   }
   const double Fback = F[2][kFirst], F30 = F[2][kSecond], F30virgin = F0[2][kSecond];
-  const double F30alone = without.force.size() == with.force.size() ? F0[2][kSecond] : 0.0;
   std::printf("plate 0.1 m on LETE sand: %.1f N at 20 mm; lifted 1 mm %.1f N; back at 20 mm %.1f N; at 30 mm %.1f N "
-              "(without memory %.1f N)\n", F1, Fmid, Fback, F30, F30alone);
+              "(without memory %.1f N)\n", F1, Fmid, Fback, F30, F30virgin);
   EXPECT_NEAR(Fback, F1, 0.01 * F1);
   EXPECT_NEAR(F30, F30virgin, 0.01 * F30virgin);
   EXPECT_GT(with.touched, 0u);

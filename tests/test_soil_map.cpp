@@ -63,7 +63,8 @@ TEST(SoilMap, FillOverAWindowAgreesWithEachNodesLookup) {
   scm::kernels::Window w;
   w.nx = 61, w.ny = 51, w.d = 0.01, w.x0 = -0.05, w.y0 = -0.05;
   std::vector<std::uint8_t> out;
-  map.fill(w, out);
+  std::vector<double> crossings;
+  map.fill(w, out, crossings);
   std::size_t counts[3] = {0, 0, 0};
   for (int lj = 0; lj < w.ny; ++lj)
     for (int li = 0; li < w.nx; ++li) {
