@@ -715,6 +715,8 @@ Fail Tracer::verify() {
   return ok ? Fail::None : Fail::Verify;
 }
 
+constexpr double kSteepSlope = 5.67;  // tan(80 deg)
+
 // The body's height and normal over the covered part of each partly covered cell: one ray
 // at the part's centroid (in packets); where it misses the soil (a part that is not
 // convex), the plane of the triangle the contour passed there.
@@ -728,9 +730,16 @@ void Tracer::centroids() {
           f_.zcell[n] = z;
           f_.ncell[n] = rc_.soilNormal(frame_.rotation, prim);
         } else if (!f_.inside[n] && s_.cellTri[n] >= 0) {
+          // The plane of the triangle the contour passed, over the centroid, kept to the
+          // triangle's own heights. Not a near-vertical face (a wheel's side wall tilted a
+          // little, steeper than 80 deg): extrapolated across the cell it would put the body
+          // metres below the soil and press sideways; such a sliver keeps its node's own ray.
           const Posed T = pose(s_.cellTri[n]);
-          f_.zcell[n] = T.flat ? T.z[0] : T.zAt(x);
-          f_.ncell[n] = rc_.soilNormal(frame_.rotation, s_.cellTri[n]);
+          if (T.flat || std::hypot(T.gx, T.gy) < kSteepSlope) {
+            const double lo = std::min({T.z[0], T.z[1], T.z[2]}), hi = std::max({T.z[0], T.z[1], T.z[2]});
+            f_.zcell[n] = T.flat ? T.z[0] : std::clamp(T.zAt(x), lo, hi);
+            f_.ncell[n] = rc_.soilNormal(frame_.rotation, s_.cellTri[n]);
+          }
         }
         // Nothing found over the part (the node's own ray missed too): no height to press with.
         if (!std::isfinite(f_.zcell[n])) f_.area[n] = 0.0;
