@@ -13,10 +13,7 @@
 #include "kernels/bekker.hpp"
 
 namespace scm {
-namespace {
 
-// Mean soil height [m] over the nodes of the row nearest x with |y - yc| <= halfWidth; the
-// undisturbed height there if the row is off the terrain.
 double laneHeight(const Model& m, const World& w, double x, double yc, double halfWidth) {
   const GridSpec& g = m.grid;
   const std::int64_t i = std::llround((x - g.x0) / g.spacing);
@@ -28,8 +25,6 @@ double laneHeight(const Model& m, const World& w, double x, double yc, double ha
     sum += m.base.height(g.x(i), g.y(j)) + HeightField::toMetres(w.terrain.offset(i, j));
   return sum / double(j1 - j0 + 1);
 }
-
-}  // namespace
 
 RigRun::RigRun(const Model& m, World& w, const RigSpec& rig, double dt) : m_(m), w_(w), rig_(rig), dt_(dt) {
   const std::size_t nw = rig.wheelOffsets.size();

@@ -125,6 +125,10 @@ class RigRun {
   Eigen::Vector3d axle_;                   // the wheels' axle direction, world
 };
 
+// Mean soil height [m] over the nodes of the grid row nearest x with |y - yc| <= halfWidth (a
+// wheel's lane); the undisturbed height there if the row is off the terrain.
+double laneHeight(const Model& m, const World& w, double x, double yc, double halfWidth);
+
 // Runs the rig for `steps` steps (a RigRun from the world's current state); perWheel, if
 // given, receives every wheel's values per step.
 std::vector<RigSample> runRig(const Model& m, World& w, const RigSpec& rig, double dt, int steps,

@@ -16,6 +16,7 @@ struct SweepPoint {
   double torque = 0.0, torqueMin = 0.0, torqueMax = 0.0;                 // [N m]
   double sinkage = 0.0, sinkageMin = 0.0, sinkageMax = 0.0;              // [m]
   double verticalForce = 0.0, verticalForceMin = 0.0, verticalForceMax = 0.0;  // all wheels together [N]
+  double measuredSlip = 0.0;    // the mean slip the wheels found over the window (eq. 14)
   double slipAngle = 0.0;       // the rig's slip angle [rad]
   double lateralForce = 0.0;    // mean soil force along the wheels' axle [N] (RigSample)
   double aligningMoment = 0.0;  // mean soil moment about the vertical through the axles [N m]
@@ -52,6 +53,29 @@ using SweepCaseDone = std::function<void(std::size_t, double, const World&)>;
 // thread that runs the case. The sweep keeps no series itself (its memory stays flat over
 // any run length): a caller that wants the series writes it as it comes.
 using SweepSample = std::function<void(std::size_t, const RigSample&)>;
+
+// The steady window's length in steps: the samples whose time (accumulated as the world
+// does) is >= steadyFrom [s], so that its halves (for the drift) are known before the run.
+std::size_t steadyWindowSteps(double dt, int steps, double steadyFrom);
+
+// One case's means, bands, drift and trend over its steady window (samples with time >=
+// steadyFrom), fed one step at a time: shared by the rig's sweep and the MuJoCo rover's.
+class SweepAccumulator {
+ public:
+  SweepAccumulator(double slip, double slipAngle, std::size_t wheels, std::size_t windowSteps, double steadyFrom);
+  void add(const RigSample& s, const std::vector<RigWheelSample>& wheels);
+  // measuredSlip: the point's slip is the mean of the samples' (a wheel free to find it).
+  SweepPoint finish(bool measuredSlip) const;
+
+ private:
+  SweepPoint p_;
+  std::size_t windowSteps_;
+  double steadyFrom_;
+  double n_ = 0, measuredSlip_ = 0, lost_ = 0;
+  double half_[2] = {0, 0}, halfCount_[2] = {0, 0};
+  // The trend's sums, about the window's start (time) and the first sample (sinkage).
+  double t0_ = 0, z0_ = 0, st_ = 0, sz_ = 0, stt_ = 0, stz_ = 0;
+};
 
 // Runs every slip of `slips` (sorted ascending in the result) for `steps` steps of dt; the
 // means and bands are over samples with time >= steadyFrom [s].
