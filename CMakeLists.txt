@@ -40,6 +40,18 @@ find_package(GDAL CONFIG REQUIRED)
 # FFTW has no CMake package in Debian 12: pkg-config's imported target (deposition's convolution).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
+# MuJoCo (Debian's libmujoco-dev, scripts/setup.sh installs it) drives the mujoco_rover
+# scenario; without it scm builds the rest and that scenario says so when asked for.
+option(SCM_WITH_MUJOCO "Build the MuJoCo-driven rover when MuJoCo is found" ON)
+set(SCM_HAVE_MUJOCO OFF)
+if(SCM_WITH_MUJOCO)
+  find_package(mujoco CONFIG QUIET)
+  if(mujoco_FOUND)
+    set(SCM_HAVE_MUJOCO ON)
+  else()
+    message(STATUS "scm: MuJoCo not found (apt install libmujoco-dev): the mujoco_rover scenario is left out")
+  endif()
+endif()
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 

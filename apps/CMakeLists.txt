@@ -2,6 +2,9 @@
 # and the Python module.
 add_library(scm_app STATIC run_scene.cpp progress.cpp references.cpp trust.cpp work_estimate.cpp)
 target_link_libraries(scm_app PUBLIC scm)
+if(SCM_HAVE_MUJOCO)
+  target_link_libraries(scm_app PUBLIC scm_mujoco PRIVATE mujoco::mujoco)
+endif()
 target_include_directories(scm_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_definitions(scm_app PRIVATE
   SCM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"

@@ -30,6 +30,10 @@
 #include "io/scene.hpp"
 #include "io/terrain_image.hpp"
 #include "io/terrain_vdb.hpp"
+#include "scenarios/mujoco_rover.hpp"
+#ifdef SCM_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
 
 namespace scm::app {
 
@@ -141,6 +145,72 @@ void writeTerrainFiles(const std::string& out, const scm::io::SceneSpec& scene, 
   }
 }
 
+// Per case, Bekker's sinkage for a wheel's load [N] with the case's own plate size b* (0: no contact).
+std::vector<double> bekkerPerCase(const scm::io::SceneSpec& scene, const std::vector<scm::SweepPoint>& sweep,
+                                  double perWheel) {
+  const scm::io::WheelRigScene& rs = scene.wheelRig();
+  std::vector<double> out;
+  for (const auto& p : sweep)
+    out.push_back(p.bstar() > 0.0
+                      ? bekkerExactSinkage(scene.model.soil, perWheel, rs.rig.radius, rs.wheelWidth, p.bstar())
+                      : 0.0);
+  return out;
+}
+
+// What a sweep gathers from its cases' worlds as each case ends (cases run in parallel):
+// timing, footprint and erosion counters, terrain sizes, and the case's terrain files.
+struct CaseWorlds {
+  SceneRun& run;
+  std::mutex written;
+  std::vector<nlohmann::json> terrains;
+  std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
+  std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
+  scm::ErosionState::Totals erosion;  // over the cases
+
+  CaseWorlds(SceneRun& r, std::size_t cases) : run(r), terrains(cases) {}
+  void done(std::size_t c, double slip, const scm::World& world) {
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "slip%.3f", slip);
+    nlohmann::json t = {{"slip", slip}};
+    std::lock_guard<std::mutex> lock(written);
+    run.timing.steps += world.steps;
+    run.timing.simulatedSeconds += world.time;
+    run.timing.stages += world.timing;
+    for (const auto& b : world.scratch) {
+      subcellSteps += b.footprintSteps;
+      subcellFallbacks += b.footprintFallbacks;
+      raysWalked += b.nodeRaysWalked;
+      raysCast += b.nodeRaysCast;
+      raysOutside += b.nodeRaysOutside;
+    }
+    const scm::ErosionState::Totals& e = world.erosion.totals;
+    erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
+    erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
+    run.runPeak = std::max(run.runPeak, peakRssBytes());  // before the export's own buffers
+    t["touched_nodes"] = world.terrain.touchedNodes();
+    t["bytes"] = world.terrain.memoryBytes();
+    touchedNodes += world.terrain.touchedNodes();
+    terrainBytes += world.terrain.memoryBytes();
+    const scm::StageClock clock(run.timing.stages.output);
+    writeTerrainFiles(run.out, run.scene, world.terrain, tag, t);
+    terrains[c] = t;
+  }
+  void summarise(nlohmann::json& summary) const {
+    summary["terrains"] = terrains;
+    summary["terrain"] = {
+        {"touched_nodes", touchedNodes},
+        {"bytes", terrainBytes},
+        {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
+        {"cases", terrains.size()}};
+    summary["footprint"] = {{"subcell_footprints", subcellSteps},
+                            {"sampled_fallbacks", subcellFallbacks},
+                            {"node_rays_walked", raysWalked},
+                            {"node_rays_cast", raysCast},
+                            {"node_rays_outside", raysOutside}};
+    summary["erosion"] = scm::io::erosionSummary(erosion);
+  }
+};
+
 // wheel_rig with rig.slip_angles: one rig run per slip angle (in parallel) at the one slip;
 // steer_sweep.csv and the summary's "steer_sweep", each case's terrain.
 void runSteerScene(SceneRun& run) {
@@ -208,39 +278,8 @@ void runRigScene(SceneRun& run) {
   if (!rs.slipAngles.empty()) return runSteerScene(run);
   Progress bar("slip sweep", opt.progress);
   scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps, rs.wheel.muOfSoil};
-  // Each case's deformed terrain, written as its case ends (cases run in parallel).
-  std::mutex written;
-  std::vector<nlohmann::json> terrains(rs.slips.size());
-  std::uint64_t touchedNodes = 0, terrainBytes = 0;  // over the cases
-  std::uint64_t subcellSteps = 0, subcellFallbacks = 0, raysWalked = 0, raysCast = 0, raysOutside = 0;
-  scm::ErosionState::Totals erosion;  // over the cases
-  auto terrain = [&](std::size_t c, double slip, const scm::World& world) {
-    char tag[32];
-    std::snprintf(tag, sizeof tag, "slip%.3f", slip);
-    nlohmann::json t = {{"slip", slip}};
-    std::lock_guard<std::mutex> lock(written);
-    timing.steps += world.steps;
-    timing.simulatedSeconds += world.time;
-    timing.stages += world.timing;
-    for (const auto& b : world.scratch) {
-      subcellSteps += b.footprintSteps;
-      subcellFallbacks += b.footprintFallbacks;
-      raysWalked += b.nodeRaysWalked;
-      raysCast += b.nodeRaysCast;
-      raysOutside += b.nodeRaysOutside;
-    }
-    const scm::ErosionState::Totals& e = world.erosion.totals;
-    erosion.steps += e.steps, erosion.passes += e.passes, erosion.tileSweeps += e.tileSweeps;
-    erosion.nodeVisits += e.nodeVisits, erosion.capped += e.capped;
-    runPeak = std::max(runPeak, peakRssBytes());  // before the export's own buffers
-    t["touched_nodes"] = world.terrain.touchedNodes();
-    t["bytes"] = world.terrain.memoryBytes();
-    touchedNodes += world.terrain.touchedNodes();
-    terrainBytes += world.terrain.memoryBytes();
-    const scm::StageClock clock(timing.stages.output);
-    writeTerrainFiles(out, scene, world.terrain, tag, t);
-    terrains[c] = t;
-  };
+  CaseWorlds worlds(run, rs.slips.size());
+  auto terrain = [&](std::size_t c, double slip, const scm::World& world) { worlds.done(c, slip, world); };
   std::vector<double> caseSlips = rs.slips;  // the sweep's case order
   std::sort(caseSlips.begin(), caseSlips.end());
   const scm::SoilMap& soilMap = scene.model.soilMap;
@@ -273,15 +312,10 @@ void runRigScene(SceneRun& run) {
   const double perWheel = W / double(rs.rig.wheelOffsets.size());
   {
     const scm::StageClock clock(timing.stages.output);
-    std::vector<double> bekkerBstar;
-    for (const auto& p : sweep)
-      bekkerBstar.push_back(p.bstar() > 0.0 ? bekkerExactSinkage(scene.model.soil, perWheel, rs.rig.radius,
-                                                                 rs.wheelWidth, p.bstar())
-                                            : 0.0);
-    summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerBstar);
+    summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerPerCase(scene, sweep, perWheel));
     series.finish();
   }
-  summary["terrains"] = terrains;
+  worlds.summarise(summary);
   if (!soilMap.uniform()) {
     // Per case (in slip order), per soil of the map.
     nlohmann::json cases = nlohmann::json::array();
@@ -302,17 +336,6 @@ void runRigScene(SceneRun& run) {
     }
     summary["soil_map"] = cases;
   }
-  summary["terrain"] = {
-      {"touched_nodes", touchedNodes},
-      {"bytes", terrainBytes},
-      {"bytes_per_touched_node", touchedNodes > 0 ? double(terrainBytes) / double(touchedNodes) : 0.0},
-      {"cases", rs.slips.size()}};
-  summary["footprint"] = {{"subcell_footprints", subcellSteps},
-                          {"sampled_fallbacks", subcellFallbacks},
-                          {"node_rays_walked", raysWalked},
-                          {"node_rays_cast", raysCast},
-                          {"node_rays_outside", raysOutside}};
-  summary["erosion"] = scm::io::erosionSummary(erosion);
   summary["bekker_exact"] = bekkerExactSinkage(scene.model.soil, perWheel, rs.rig.radius, rs.wheelWidth);
   // Beside it, the same with the run's own plate size b* (the model's, eq (2)): mean over the cases.
   double bstar = 0.0;
@@ -334,6 +357,117 @@ void runRigScene(SceneRun& run) {
     summary["files"]["plot"] = "sweep.png";
     summary["plot"] = drawPlot("plot_slip_sweep.py", out);
   }
+}
+
+// mujoco_rover: the rocker-bogie rover in MuJoCo on the soil, one run per slip (in parallel):
+// the sweep as the tethered rover's (sweep.csv, sweep_wheels.csv, summary "sweep"),
+// rig_series.csv, rover_series.csv, the generated rover.xml and each case's terrain.
+void runMujocoRoverScene(SceneRun& run) {
+#ifndef SCM_HAVE_MUJOCO
+  scm::throwInput(run.scenePath, "scenario", "mujoco_rover",
+                  "this scm was built without MuJoCo: apt install libmujoco-dev and rebuild (scripts/setup.sh does both)");
+#else
+  auto& [scenePath, out, scene, opt, timing, summary, runPeak] = run;
+  std::FILE* const report = opt.report;
+  const scm::io::MujocoRoverScene& ms = scene.mujocoRover();
+  const scm::io::WheelRigScene& rs = ms.base;
+  Progress bar("mujoco rover", opt.progress);
+  scm::WheelSpec wheel{rs.wheel.mesh, rs.wheel.mu, rs.wheel.vEps, rs.wheel.muOfSoil};
+  CaseWorlds worlds(run, rs.slips.size());
+  auto terrain = [&](std::size_t c, double slip, const scm::World& world) { worlds.done(c, slip, world); };
+  std::vector<double> caseSlips = rs.slips;
+  std::sort(caseSlips.begin(), caseSlips.end());
+  scm::io::RigSeriesWriter series(out, caseSlips, rs.seriesEvery);
+  scm::io::RoverSeriesWriter roverSeries(out, caseSlips, rs.seriesEvery);
+  std::vector<scm::StageTimes> seriesTime(caseSlips.size());
+  // Per case over the steady window: the chassis's attitude, speed and turn, and each wheel's
+  // load band (the load transfer a mean hides).
+  struct Track {
+    std::size_t n = 0;
+    double pitch = 0, roll = 0, speed = 0, yawRate = 0, pitchMin = 1e300, pitchMax = -1e300;
+    double x0 = 0, y0 = 0, yaw0 = 0, x1 = 0, y1 = 0, yaw1 = 0;
+    std::vector<double> fzMin = std::vector<double>(6, 1e300), fzMax = std::vector<double>(6, -1e300);
+  };
+  std::vector<Track> tracks(caseSlips.size());
+  auto sample = [&](std::size_t c, const scm::RigSample& s) {
+    const scm::StageClock clock(seriesTime[c].output);
+    series.add(c, s);
+  };
+  auto state = [&](std::size_t c, const scm::RoverState& s, const std::vector<scm::RigWheelSample>& wheels) {
+    const scm::StageClock clock(seriesTime[c].output);
+    roverSeries.add(c, s, wheels);
+    if (s.time < rs.steadyFrom) return;
+    Track& t = tracks[c];
+    if (t.n++ == 0) t.x0 = s.position.x(), t.y0 = s.position.y(), t.yaw0 = s.yaw;
+    t.x1 = s.position.x(), t.y1 = s.position.y(), t.yaw1 = s.yaw;
+    t.pitch += s.pitch, t.roll += s.roll, t.speed += s.speed, t.yawRate += s.yawRate;
+    t.pitchMin = std::min(t.pitchMin, s.pitch), t.pitchMax = std::max(t.pitchMax, s.pitch);
+    for (std::size_t k = 0; k < wheels.size() && k < 6; ++k)
+      t.fzMin[k] = std::min(t.fzMin[k], wheels[k].verticalForce), t.fzMax[k] = std::max(t.fzMax[k], wheels[k].verticalForce);
+  };
+  const auto sweep = scm::runMujocoSweep(scene.model, wheel, ms.rover, rs.slips, rs.dt, rs.steps, rs.steadyFrom,
+                                         std::ref(bar), terrain, sample, state);
+  for (const auto& t : seriesTime) timing.stages += t;
+  bar.finish();
+  const double W = rs.rig.mass * rs.rig.gravity;  // [N]
+  const double perWheel = W / 6.0;
+  {
+    const scm::StageClock clock(timing.stages.output);
+    summary = scm::io::writeRigOutputs(out, scene, sweep, bekkerPerCase(scene, sweep, perWheel));
+    series.finish();
+    roverSeries.finish();
+    if (ms.mjcf) scm::io::writeFileAtomic(out, "rover.xml", scm::roverMjcf(ms.rover, rs.dt));
+  }
+  worlds.summarise(summary);
+  summary["scenario"] = "mujoco_rover";
+  summary["files"]["rover_series"] = "rover_series.csv";
+  if (ms.mjcf) summary["files"]["mjcf"] = "rover.xml";
+  nlohmann::json cases = nlohmann::json::array();
+  for (std::size_t c = 0; c < sweep.size(); ++c) {
+    const Track& t = tracks[c];
+    const double n = double(std::max<std::size_t>(t.n, 1));
+    nlohmann::json loads = nlohmann::json::array();
+    for (std::size_t k = 0; k < 6; ++k)
+      loads.push_back({{"mean", sweep[c].wheels[k].verticalForce}, {"min", t.n ? t.fzMin[k] : 0.0}, {"max", t.n ? t.fzMax[k] : 0.0}});
+    const double yawRate = t.yawRate / n, speed = t.speed / n;
+    cases.push_back({{"slip", sweep[c].slip},
+                     {"measured_slip", sweep[c].measuredSlip},
+                     {"speed", speed},
+                     {"yaw_rate", yawRate},
+                     {"turn_radius", std::abs(yawRate) > 1e-9 ? speed / yawRate : 0.0},
+                     {"pitch", t.pitch / n},
+                     {"pitch_min", t.n ? t.pitchMin : 0.0},
+                     {"pitch_max", t.n ? t.pitchMax : 0.0},
+                     {"roll", t.roll / n},
+                     {"start", {t.x0, t.y0, t.yaw0}},
+                     {"end", {t.x1, t.y1, t.yaw1}},
+                     {"wheel_loads", loads}});
+  }
+  const scm::MujocoRoverSpec& rv = ms.rover;
+  summary["mujoco"] = {{"version", mj_versionString()},
+                       {"drive", rv.drive == scm::RoverDrive::Tethered ? "tethered" : "free"},
+                       {"turn_radius", rv.turnRadius},
+                       {"dt", rs.dt},
+                       {"integrator", "implicit"},
+                       {"masses", {{"wheel", rv.wheelMass}, {"bogie", rv.bogieMass}, {"rocker", rv.rockerMass},
+                                   {"chassis", rs.rig.mass - 6 * rv.wheelMass - 2 * rv.bogieMass - 2 * rv.rockerMass}}},
+                       {"chassis_height", rv.chassisHeight},
+                       {"cases", cases}};
+  say(report, "%-8s %10s %12s %12s %12s %12s %12s %12s\n", "slip", "found", "pull [N]", "torque [Nm]", "sinkage [mm]",
+      "Fz min [N]", "Fz max [N]", "pitch [deg]");
+  for (std::size_t c = 0; c < sweep.size(); ++c) {
+    const auto& p = sweep[c];
+    double lo = 1e300, hi = -1e300;
+    for (const auto& wk : p.wheels) lo = std::min(lo, wk.verticalForce), hi = std::max(hi, wk.verticalForce);
+    say(report, "%-8.3f %10.4f %12.3f %12.4f %12.3f %12.2f %12.2f %12.3f\n", p.slip, p.measuredSlip, p.drawbarPull,
+        p.torque, 1e3 * p.sinkage, lo, hi, cases[c]["pitch"].get<double>() * 180.0 / std::numbers::pi);
+  }
+  warnUntrustedCases(scenePath, scene, sweep, W);
+  if (opt.plot) {
+    summary["files"]["plot"] = "rover.png";
+    summary["plot"] = drawPlot("plot_mujoco_rover.py", out);
+  }
+#endif
 }
 
 // press: the bodies follow their prescribed motions; series streamed, terrain snapshots.
@@ -402,10 +536,10 @@ void runPrescribedScene(SceneRun& run) {
       summary["terrain"]["bytes_per_touched_node"].get<double>());
 }
 
-// One runner per scenario, indexed by scm::io::Scenario (Bevameter, Prescribed, WheelRig).
+// One runner per scenario, indexed by scm::io::Scenario (Bevameter, Prescribed, WheelRig, MujocoRover).
 static_assert(int(scm::io::Scenario::Bevameter) == 0 && int(scm::io::Scenario::Prescribed) == 1 &&
-              int(scm::io::Scenario::WheelRig) == 2);
-constexpr void (*kRunners[])(SceneRun&) = {runBevameterScene, runPrescribedScene, runRigScene};
+              int(scm::io::Scenario::WheelRig) == 2 && int(scm::io::Scenario::MujocoRover) == 3);
+constexpr void (*kRunners[])(SceneRun&) = {runBevameterScene, runPrescribedScene, runRigScene, runMujocoRoverScene};
 
 }  // namespace
 

@@ -72,7 +72,7 @@ WorkEstimate estimateWork(const io::SceneSpec& scene) {
     const double terrainNodes = double(scene.model.grid.nx) * double(scene.model.grid.ny);
     const double d = scene.model.grid.spacing;
     double window = 0.0, tris = 0.0;
-    const bool rig = scene.scenario() == io::Scenario::WheelRig;
+    const bool rig = scene.scenario() == io::Scenario::WheelRig || scene.scenario() == io::Scenario::MujocoRover;
     const std::size_t wheels = rig ? std::max<std::size_t>(1, scene.wheelRig().rig.wheelOffsets.size()) : 1;
     const std::vector<io::BodySpec> rigWheel = rig ? std::vector<io::BodySpec>{scene.wheelRig().wheel} : std::vector<io::BodySpec>{};
     for (const io::BodySpec& b : rig ? rigWheel : scene.prescribed().bodies) {

@@ -1,5 +1,6 @@
 #include "io/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -380,6 +381,70 @@ void readRig(const JsonNode& n, const RigWheelFacts& facts, WheelRigScene& s) {
                "the steady window must start in [0, " + formatValue(end) + ") s, before the run ends (no step to average)");
 }
 
+// "mujoco": the rover's multibody part (the rig block gives what it shares with the tethered rover).
+void readMujocoRover(const JsonNode& root, MujocoRoverScene& s) {
+  const JsonNode rigNode = root.child("rig");
+  for (const char* rigOnly : {"spin", "torque", "inertia", "slip_angle", "slip_angles"})
+    if (rigNode.has(rigOnly))
+      throwInput(rigNode.file, rigNode.field(rigOnly), "", "the MuJoCo rover's wheels are speed-driven and steered by mujoco.turn_radius: remove it");
+  MujocoRoverSpec& r = s.rover;
+  r.rig = s.base.rig;
+  const auto& o = r.rig.wheelOffsets;
+  std::size_t right = 0, left = 0;
+  for (const auto& v : o) (v.y() > 0 ? left : right) += v.y() != 0.0;
+  if (o.size() != 6 || right != 3 || left != 3)
+    throwInput(rigNode.file, rigNode.field("wheels"), std::to_string(o.size()) + " wheels (" + std::to_string(right) +
+                                                          " with y < 0, " + std::to_string(left) + " with y > 0)",
+               "a rocker-bogie rover has six wheels, three a side");
+  for (int side = 0; side < 2; ++side) {
+    std::vector<double> xs;
+    for (const auto& v : o)
+      if ((v.y() > 0) == (side == 1)) xs.push_back(v.x());
+    std::sort(xs.begin(), xs.end());
+    if (!(xs[1] - xs[0] > 0.5 * r.rig.radius && xs[2] - xs[1] > 0.5 * r.rig.radius))
+      throwInput(rigNode.file, rigNode.field("wheels"), formatValue(xs[1] - xs[0]) + " m",
+                 "a side's three axles must lie apart along x (more than half a radius)");
+  }
+  static const nlohmann::json none = nlohmann::json::object();
+  const JsonNode n = root.has("mujoco") ? root.child("mujoco") : root.at(none, "mujoco");
+  const std::string drive = n.choice("drive", {"tethered", "free"}, "tethered");
+  r.drive = drive == "tethered" ? RoverDrive::Tethered : RoverDrive::Free;
+  r.turnRadius = n.number("turn_radius", 0.0);
+  if (r.turnRadius != 0.0) {
+    if (r.drive == RoverDrive::Tethered)
+      throwInput(n.file, n.field("turn_radius"), formatValue(r.turnRadius), "a tethered rover drives straight: use drive \"free\"");
+    double reach = 0.0;
+    for (const auto& v : o) reach = std::max(reach, std::abs(v.y()));
+    if (!(std::abs(r.turnRadius) > reach + r.rig.width) || !(std::abs(r.turnRadius) <= 1e4))
+      throwInput(n.file, n.field("turn_radius"), formatValue(r.turnRadius),
+                 "|turn radius| must exceed the wheels' half track plus a wheel width (" + formatValue(reach + r.rig.width) +
+                     " m) and be at most 1e4 m (0: straight)");
+  }
+  r.startY = n.number("start_y", 0.0);
+  r.startYaw = n.number("start_yaw_deg", 0.0) * std::numbers::pi / 180.0;
+  if (!(std::abs(r.startY) <= 1e5)) throwInput(n.file, n.field("start_y"), formatValue(r.startY), "within +-1e5 m");
+  if (r.drive == RoverDrive::Tethered && (r.startY != 0.0 || r.startYaw != 0.0))
+    throwInput(n.file, n.field(r.startY != 0.0 ? "start_y" : "start_yaw_deg"), "", "a tethered rover starts on the x axis heading +x");
+  r.wheelMass = n.positive("wheel_mass", r.wheelMass);
+  r.bogieMass = n.positive("bogie_mass", r.bogieMass);
+  r.rockerMass = n.positive("rocker_mass", r.rockerMass);
+  const double chassis = r.rig.mass - 6 * r.wheelMass - 2 * r.bogieMass - 2 * r.rockerMass;
+  if (!(chassis > 0.05 * r.rig.mass))
+    throwInput(n.file, n.field("wheel_mass"), formatValue(r.wheelMass),
+               "six wheels, two bogies and two rockers leave the chassis " + formatValue(chassis) + " kg of rig.mass " +
+                   formatValue(r.rig.mass) + " kg (it needs at least 5 %)");
+  r.chassisHeight = n.number("chassis_height", r.chassisHeight);
+  if (!(r.chassisHeight >= 0 && r.chassisHeight <= 10))
+    throwInput(n.file, n.field("chassis_height"), formatValue(r.chassisHeight), "must be in [0, 10] m above the axles");
+  r.loadOffset = n.number("load_offset", r.loadOffset);
+  if (!(std::abs(r.loadOffset) <= 0.5 * r.rig.radius))
+    throwInput(n.file, n.field("load_offset"), formatValue(r.loadOffset), "must be within half a wheel radius of the axle (m)");
+  r.spinGain = n.positive("spin_gain", r.spinGain);
+  r.tetherGain = n.positive("tether_gain", r.tetherGain);
+  r.steerGain = n.positive("steer_gain", r.steerGain);
+  s.mjcf = n.boolean("write_mjcf", true);
+}
+
 }  // namespace
 
 ModelOptions readOptions(const JsonNode& o) {
@@ -427,10 +492,11 @@ SceneSpec readScene(const std::string& path, bool force) {
   SceneSpec s;
   s.file = path;
   s.name = root.string("name", fs::path(path).stem().string());
-  const std::string scenario = root.choice("scenario", {"bevameter", "press", "wheel_rig"}, "");
-  const Scenario kind = scenario == "bevameter" ? Scenario::Bevameter
-                        : scenario == "press"   ? Scenario::Prescribed
-                                                : Scenario::WheelRig;
+  const std::string scenario = root.choice("scenario", {"bevameter", "press", "wheel_rig", "mujoco_rover"}, "");
+  const Scenario kind = scenario == "bevameter"      ? Scenario::Bevameter
+                        : scenario == "press"        ? Scenario::Prescribed
+                        : scenario == "mujoco_rover" ? Scenario::MujocoRover
+                                                     : Scenario::WheelRig;
 
   if (!root.has("soil")) throwInput(path, "soil", "", "required soil (a file path or an object) is missing");
   if (j.at("soil").is_string()) {
@@ -509,7 +575,7 @@ SceneSpec readScene(const std::string& path, bool force) {
     body.vEps = b.positive("v_eps", 0.005);
     ps.bodies.push_back(std::move(body));
   }
-  if (kind == Scenario::WheelRig) {
+  if (kind == Scenario::WheelRig || kind == Scenario::MujocoRover) {
     if (ps.bodies.size() != 1) throwInput(path, "bodies", std::to_string(ps.bodies.size()), "a wheel rig carries exactly one body");
     WheelRigScene rig;
     rig.wheel = std::move(ps.bodies[0]);
@@ -518,7 +584,14 @@ SceneSpec readScene(const std::string& path, bool force) {
     rig.seriesEvery = seriesEvery;
     const RigWheelFacts facts = readRigWheel(list.element(0), rig.wheel);
     readRig(root.child("rig"), facts, rig);
-    s.run = std::move(rig);
+    if (kind == Scenario::MujocoRover) {
+      MujocoRoverScene rover;
+      rover.base = std::move(rig);
+      readMujocoRover(root, rover);
+      s.run = std::move(rover);
+    } else {
+      s.run = std::move(rig);
+    }
   } else {
     s.run = std::move(ps);
   }

@@ -9,12 +9,14 @@
 #include "engine/body_state.hpp"
 #include "engine/model.hpp"
 #include "scenarios/motion.hpp"
+#include "scenarios/mujoco_rover.hpp"
 #include "scenarios/rig.hpp"
 #include "io/soil_json.hpp"
 
 namespace scm::io {
 
-enum class Scenario { Bevameter, Prescribed, WheelRig };  // SceneSpec::run's alternatives, in order
+// SceneSpec::run's alternatives, in order.
+enum class Scenario { Bevameter, Prescribed, WheelRig, MujocoRover };
 
 struct BodySpec {
   std::string name;
@@ -56,13 +58,21 @@ struct WheelRigScene {
   int seriesEvery = 1;        // rig_series.csv: every n-th step
 };
 
+// mujoco_rover: the six-wheel rocker-bogie rover in MuJoCo on the wheel_rig scene's rig
+// (its wheel, mass, speed, slips, wheel positions, steady window), one run per slip.
+struct MujocoRoverScene {
+  WheelRigScene base;
+  MujocoRoverSpec rover;  // rover.rig is base.rig
+  bool mjcf = true;       // write the generated rover.xml into the output folder
+};
+
 struct SceneSpec {
   std::string file, name;
   SoilRecord soil;
   std::string soilFile;  // empty when the soil is inline
   Model model;           // soil, grid, base surface and options (bodies: added by the run)
-  // One of the three, in the order of Scenario.
-  std::variant<BevameterScene, PrescribedScene, WheelRigScene> run;
+  // One of these, in the order of Scenario.
+  std::variant<BevameterScene, PrescribedScene, WheelRigScene, MujocoRoverScene> run;
   bool vdb = true, png = true, levelSet = false;  // terrain outputs
   // Valid but doubtful settings, one line each naming the file, the field and the value.
   std::vector<std::string> warnings;
@@ -70,7 +80,12 @@ struct SceneSpec {
   Scenario scenario() const { return Scenario(run.index()); }
   const BevameterScene& bevameter() const { return std::get<BevameterScene>(run); }
   const PrescribedScene& prescribed() const { return std::get<PrescribedScene>(run); }
-  const WheelRigScene& wheelRig() const { return std::get<WheelRigScene>(run); }
+  // A wheel rig's, or the rig part of a MuJoCo rover's.
+  const WheelRigScene& wheelRig() const {
+    if (const auto* r = std::get_if<MujocoRoverScene>(&run)) return r->base;
+    return std::get<WheelRigScene>(run);
+  }
+  const MujocoRoverScene& mujocoRover() const { return std::get<MujocoRoverScene>(run); }
 };
 
 // Reads and validates a scene; relative paths inside resolve against the scene's folder.

@@ -12,3 +12,12 @@ target_include_directories(scm_scenarios PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/scm>)
 target_link_libraries(scm_scenarios PUBLIC scm_engine)
 target_compile_options(scm_scenarios PRIVATE ${SCM_WARNINGS})
+
+# The MuJoCo-driven rover (Debian's libmujoco-dev): its own library, so that scm builds and
+# runs without MuJoCo; SCM_HAVE_MUJOCO tells its users it is there.
+if(SCM_HAVE_MUJOCO)
+  add_library(scm_mujoco STATIC mujoco_rover.cpp)
+  target_link_libraries(scm_mujoco PUBLIC scm_scenarios PRIVATE mujoco::mujoco)
+  target_compile_definitions(scm_mujoco PUBLIC SCM_HAVE_MUJOCO)
+  target_compile_options(scm_mujoco PRIVATE ${SCM_WARNINGS})
+endif()

@@ -84,51 +84,61 @@ SweepPoint SweepAccumulator::finish(bool measuredSlip) const {
   return p;
 }
 
-std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
-                                     const std::vector<double>& slips, double dt, int steps, double steadyFrom,
-                                     const std::function<void(std::size_t, std::size_t)>& progress,
-                                     const SweepCaseDone& caseDone, const SweepSample& onSample) {
+std::vector<SweepPoint> runSweepCases(const Model& m, const WheelSpec& wheel, std::size_t wheels,
+                                      const std::vector<double>& slips, int steps,
+                                      const std::function<void(std::size_t, std::size_t)>& progress,
+                                      const SweepCaseRun& runCase) {
   std::vector<double> sorted = slips;
   std::sort(sorted.begin(), sorted.end());
   std::vector<SweepPoint> out(sorted.size());
-  // The steady window's length, from the same time accumulation the world does, so that
-  // its halves (for the drift) are known before the run.
-  const std::size_t windowSteps = steadyWindowSteps(dt, steps, steadyFrom);
   // Progress in steps over all cases, reported every kReport steps of a case.
   constexpr int kReport = 256;
   const std::size_t totalSteps = sorted.size() * std::size_t(std::max(steps, 0));
   std::atomic<std::size_t> done{0};
   std::mutex report;
-  // One model with the rig's wheels for all cases; each case its own World.
+  // One model with the wheels for all cases; each case its own World.
   Model mw = m;
   mw.bodies.clear();
-  for (std::size_t k = 0; k < rig.wheelOffsets.size(); ++k) {
+  for (std::size_t k = 0; k < wheels; ++k) {
     mw.bodies.emplace_back("wheel", wheel.mesh, wheel.mu, wheel.vEps);
     mw.bodies.back().setMuOfSoil(wheel.muOfSoil);
   }
   tbb::parallel_for(std::size_t(0), sorted.size(), [&](std::size_t c) {
     World w = makeWorld(mw);
-    RigSpec r = rig;
-    r.slip = sorted[c];
-    RigRun run(mw, w, r, dt);
-    SweepAccumulator acc(r.slip, r.slipAngle, rig.wheelOffsets.size(), windowSteps, steadyFrom);
-    std::vector<RigWheelSample> wheels;
-    for (int i = 0; i < steps; ++i) {
-      const RigSample s = run.step(&wheels);
-      if (onSample) onSample(c, s);
-      if ((i + 1) % kReport == 0 || i + 1 == steps) {
-        const std::size_t d = done += std::size_t((i + 1) % kReport == 0 ? kReport : (i + 1) % kReport);
-        if (progress) {
-          std::lock_guard<std::mutex> lock(report);
-          progress(d, totalSteps);
-        }
+    auto stepDone = [&](int i) {
+      if ((i + 1) % kReport != 0 && i + 1 != steps) return;
+      const std::size_t d = done += std::size_t((i + 1) % kReport == 0 ? kReport : (i + 1) % kReport);
+      if (progress) {
+        std::lock_guard<std::mutex> lock(report);
+        progress(d, totalSteps);
       }
-      acc.add(s, wheels);
-    }
-    if (caseDone) caseDone(c, r.slip, w);
-    out[c] = acc.finish(rig.spin != RigSpin::Prescribed);
+    };
+    out[c] = runCase(c, sorted[c], mw, w, stepDone);
   });
   return out;
+}
+
+std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,
+                                     const std::vector<double>& slips, double dt, int steps, double steadyFrom,
+                                     const std::function<void(std::size_t, std::size_t)>& progress,
+                                     const SweepCaseDone& caseDone, const SweepSample& onSample) {
+  const std::size_t windowSteps = steadyWindowSteps(dt, steps, steadyFrom);
+  return runSweepCases(m, wheel, rig.wheelOffsets.size(), slips, steps, progress,
+                       [&](std::size_t c, double slip, const Model& mw, World& w, const std::function<void(int)>& stepDone) {
+                         RigSpec r = rig;
+                         r.slip = slip;
+                         RigRun run(mw, w, r, dt);
+                         SweepAccumulator acc(r.slip, r.slipAngle, rig.wheelOffsets.size(), windowSteps, steadyFrom);
+                         std::vector<RigWheelSample> wheels;
+                         for (int i = 0; i < steps; ++i) {
+                           const RigSample s = run.step(&wheels);
+                           if (onSample) onSample(c, s);
+                           stepDone(i);
+                           acc.add(s, wheels);
+                         }
+                         if (caseDone) caseDone(c, r.slip, w);
+                         return acc.finish(rig.spin != RigSpin::Prescribed);
+                       });
 }
 
 }  // namespace scm

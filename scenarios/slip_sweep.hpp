@@ -77,6 +77,18 @@ class SweepAccumulator {
   double t0_ = 0, z0_ = 0, st_ = 0, sz_ = 0, stt_ = 0, stz_ = 0;
 };
 
+// The frame both sweeps share (the rig's and the MuJoCo rover's): the slips sorted, one case
+// per slip in parallel (each deterministic on its own), each on its own World of a model that
+// carries `wheels` copies of the wheel; progress in steps over all cases. runCase(c, slip,
+// model, world, stepDone) runs case c and returns its point, calling stepDone(i) after its
+// step i.
+using SweepCaseRun =
+    std::function<SweepPoint(std::size_t, double, const Model&, World&, const std::function<void(int)>&)>;
+std::vector<SweepPoint> runSweepCases(const Model& m, const WheelSpec& wheel, std::size_t wheels,
+                                      const std::vector<double>& slips, int steps,
+                                      const std::function<void(std::size_t, std::size_t)>& progress,
+                                      const SweepCaseRun& runCase);
+
 // Runs every slip of `slips` (sorted ascending in the result) for `steps` steps of dt; the
 // means and bands are over samples with time >= steadyFrom [s].
 std::vector<SweepPoint> runSlipSweep(const Model& m, const WheelSpec& wheel, const RigSpec& rig,

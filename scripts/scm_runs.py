@@ -1,6 +1,7 @@
-"""Helpers the sweep scripts share (scripts/convergence.py, scripts/tradeoffs.py): a shipped
-scene loaded with its soil path made absolute, and one `scm run` of a scene dict on one
-thread, returning its summary.json and the warning lines it printed."""
+"""Helpers the sweep scripts share (scripts/convergence.py, scripts/tradeoffs.py,
+scripts/mujoco_rover.py): a shipped scene loaded with its soil and DEM paths made absolute, and
+one `scm run` of a scene dict (on one thread unless asked), returning its summary.json and the
+warning lines it printed."""
 import json
 import os
 import subprocess
@@ -16,17 +17,20 @@ def load_scene(name):
     s = json.load(open(path))
     if isinstance(s["soil"], str):
         s["soil"] = os.path.normpath(os.path.join(os.path.dirname(path), s["soil"]))
+    base = s.get("terrain", {}).get("base", {})
+    if "file" in base:
+        base["file"] = os.path.normpath(os.path.join(os.path.dirname(path), base["file"]))
     s["outputs"] = {"png": False, "vdb": False}
     return s
 
 
-def run_scene(scm, scene, folder, tag, who):
-    """Writes FOLDER/TAG.json, runs it into FOLDER/out-TAG; exits naming WHO on failure.
-    Returns (summary, out folder, warning lines)."""
+def run_scene(scm, scene, folder, tag, who, threads=1):
+    """Writes FOLDER/TAG.json, runs it into FOLDER/out-TAG (on `threads` threads); exits naming
+    WHO on failure. Returns (summary, out folder, warning lines)."""
     path = os.path.join(folder, tag + ".json")
     json.dump(scene, open(path, "w"))
     out = os.path.join(folder, "out-" + tag)
-    p = subprocess.run([scm, "run", path, "--out", out, "--threads", "1", "--no-plot"],
+    p = subprocess.run([scm, "run", path, "--out", out, "--threads", str(threads), "--no-plot"],
                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if p.returncode != 0:
         sys.exit(f"{who}: {path}: scm exited {p.returncode}: {p.stderr}")

@@ -12,7 +12,7 @@ packages=(g++ cmake ninja-build pkg-config
   nlohmann-json3-dev libcli11-dev libpng-dev libfftw3-dev
   libopenvdb-tools python3-matplotlib
   python3-dev pybind11-dev python3-pytest python3-distributed
-  libgdal-dev gdal-bin)
+  libgdal-dev gdal-bin libmujoco-dev)
 
 missing=()
 for p in "${packages[@]}"; do

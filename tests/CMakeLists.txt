@@ -2,6 +2,9 @@
 file(GLOB SCM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(scm_tests ${SCM_TEST_SOURCES})
 target_link_libraries(scm_tests PRIVATE scm GTest::gtest_main GTest::gmock OpenVDB::openvdb)
+if(SCM_HAVE_MUJOCO)
+  target_link_libraries(scm_tests PRIVATE scm_mujoco)
+endif()
 target_compile_definitions(scm_tests PRIVATE
   SCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -48,6 +51,20 @@ add_test(NAME cli.trust_warnings
 set_tests_properties(cli.bad_inputs cli.bad_inputs_table cli.bevameter_contract cli.press_scenes cli.wheel_rut_contract
   cli.wheel_rig_contract cli.rover_contract cli.steering_contract cli.throughput_contract cli.trust_warnings cli.extremes
   PROPERTIES TIMEOUT 600)
+
+# The MuJoCo-driven rover (only in a build with MuJoCo): its contract, two slips against the
+# tethered twin, 1 vs 2 threads, the hill and the turn (~2 minutes on 2 cores); and the whole
+# slip sweep against the tethered twin, label `long` (~4 minutes).
+if(SCM_HAVE_MUJOCO)
+  add_test(NAME cli.mujoco_rover_contract
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mujoco_rover_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(cli.mujoco_rover_contract PROPERTIES TIMEOUT 900)
+  add_test(NAME long.mujoco_rover_sweep
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/mujoco_rover.py --scm $<TARGET_FILE:scm_cli>
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mujoco_rover_sweep --check 0.05)
+  set_tests_properties(long.mujoco_rover_sweep PROPERTIES LABELS long TIMEOUT 3600)
+endif()
 
 # The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with
 # `ctest --test-dir build -L long`). About 2 and 15 minutes on 2 cores.

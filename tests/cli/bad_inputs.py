@@ -224,6 +224,37 @@ def build():
     case("soil parameters", "file_is_directory", with_(PRESS, "soil", "."), ["directory"])
     case("soil parameters", "file_malformed", with_(PRESS, "soil", "soil.json"), ["soil.json", "malformed"],
          files={"soil.json": b'{"n": 0.6,'})
+    # --- the MuJoCo rover ----------------------------------------------------------------------
+    ROVER = with_(with_(with_(RIG, "scenario", "mujoco_rover"), "rig.wheels",
+                        [[0.35, -0.3], [0, -0.3], [-0.35, -0.3], [0.35, 0.3], [0, 0.3], [-0.35, 0.3]]),
+                  "terrain", {"spacing": 0.01, "size": [1.6, 1.0], "origin": [-0.8, -0.5025]})
+    ROVER = with_(with_(ROVER, "rig.mass", 100), "mujoco", {"drive": "tethered"})
+    case("mujoco rover", "five_wheels", with_(ROVER, "rig.wheels", ROVER["rig"]["wheels"][:5]),
+         ["'rig.wheels'", "5 wheels", "three a side"])
+    case("mujoco rover", "four_on_one_side", with_(ROVER, "rig.wheels.5", [-0.35, -0.1]),
+         ["'rig.wheels'", "4 with y < 0", "three a side"])
+    case("mujoco rover", "axles_together", with_(ROVER, "rig.wheels.1", [0.34, -0.3]),
+         ["'rig.wheels'", "apart along x"])
+    case("mujoco rover", "rig_spin", with_(ROVER, "rig.spin", "towed"), ["'rig.spin'", "speed-driven"])
+    case("mujoco rover", "rig_slip_angle", with_(ROVER, "rig.slip_angle", 0.1), ["'rig.slip_angle'", "speed-driven"])
+    case("mujoco rover", "drive_unknown", with_(ROVER, "mujoco.drive", "crawl"), ["'mujoco.drive'", "crawl"])
+    case("mujoco rover", "turn_when_tethered", with_(ROVER, "mujoco.turn_radius", 2.0),
+         ["'mujoco.turn_radius'", "tethered", "free"])
+    case("mujoco rover", "turn_radius_inside", with_(with_(ROVER, "mujoco.drive", "free"), "mujoco.turn_radius", 0.3),
+         ["'mujoco.turn_radius'", "0.3", "half track"])
+    case("mujoco rover", "turn_radius_nan", with_(with_(ROVER, "mujoco.drive", "free"), "mujoco.turn_radius", "nan"),
+         ["'mujoco.turn_radius'"])
+    case("mujoco rover", "links_too_heavy", with_(ROVER, "mujoco.wheel_mass", 16),
+         ["'mujoco.wheel_mass'", "16", "chassis"])
+    case("mujoco rover", "mass_negative", with_(ROVER, "mujoco.bogie_mass", -1), ["'mujoco.bogie_mass'", "-1"])
+    case("mujoco rover", "load_offset_far", with_(ROVER, "mujoco.load_offset", 0.5), ["'mujoco.load_offset'", "0.5"])
+    case("mujoco rover", "chassis_height_negative", with_(ROVER, "mujoco.chassis_height", -0.1),
+         ["'mujoco.chassis_height'", "-0.1"])
+    case("mujoco rover", "tethered_start_y", with_(ROVER, "mujoco.start_y", 0.2), ["'mujoco.start_y'", "tethered"])
+    case("mujoco rover", "unknown_key", with_(ROVER, "mujoco.drvie", "free"), ["'mujoco.drvie'", "drive"])
+    case("mujoco rover", "block_on_a_rig", with_(RIG, "mujoco", {"drive": "free"}), ["'mujoco'"])
+    case("mujoco rover", "wheel_leaves_terrain", with_(with_(ROVER, "rig.speed", 5.0), "duration", 0.2),
+         ["wheel_", "left the terrain", "enlarge it"])
     # --- soil maps ---------------------------------------------------------------------------
     SOILMAP = with_(RIG, "soil_map", {"soils": {"b": dict(SOIL)},
                                       "regions": [{"soil": "b", "polygon": [[0, -1], [1, -1], [1, 1]]}]})
