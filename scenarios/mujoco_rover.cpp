@@ -324,10 +324,10 @@ struct MujocoRoverRun::Impl {
   // normal, for a carrier that follows the ground), c = 2 zeta sqrt(k m) with k ~ (n + 1/2)
   // F_z / z the pressure law's stiffness and m a sixth of the rover (the rig's damping), and
   // none without contact; never pulling harder than the soil pushes. Without it the
-  // one-sided plastic contact lets a wheel jitter, and every jitter loses contact behind the
-  // wheel (short patches, little shear) and presses new soil in front (deeper ruts). It is
-  // a MuJoCo velocity actuator, so that the implicit integrator takes it implicitly: stable
-  // at any zeta, where an explicit damper of the same size is not.
+  // one-sided plastic contact lets a light wheel bounce, and every bounce lands it deeper (the
+  // rig damps its slides for the same reason). It is a MuJoCo velocity actuator, so that the
+  // implicit integrator takes it implicitly: stable at any zeta, where an explicit damper of
+  // the same size needs c dt / m < 2 for the lightest link.
   void damp(std::size_t k, double Fz, const BodyContact& c) {
     const int a = dampAct[k];
     double gain = 0.0;
