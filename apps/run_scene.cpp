@@ -450,7 +450,7 @@ void runMujocoRoverScene(SceneRun& run) {
                        {"dt", rs.dt},
                        {"integrator", "implicit"},
                        {"masses", {{"wheel", rv.wheelMass}, {"bogie", rv.bogieMass}, {"rocker", rv.rockerMass},
-                                   {"chassis", rs.rig.mass - 6 * rv.wheelMass - 2 * rv.bogieMass - 2 * rv.rockerMass}}},
+                                   {"chassis", rv.chassisMass()}}},
                        {"chassis_height", rv.chassisHeight},
                        {"cases", cases}};
   say(report, "%-8s %10s %12s %12s %12s %12s %12s %12s\n", "slip", "found", "pull [N]", "torque [Nm]", "sinkage [mm]",

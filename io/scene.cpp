@@ -428,7 +428,7 @@ void readMujocoRover(const JsonNode& root, MujocoRoverScene& s) {
   r.wheelMass = n.positive("wheel_mass", r.wheelMass);
   r.bogieMass = n.positive("bogie_mass", r.bogieMass);
   r.rockerMass = n.positive("rocker_mass", r.rockerMass);
-  const double chassis = r.rig.mass - 6 * r.wheelMass - 2 * r.bogieMass - 2 * r.rockerMass;
+  const double chassis = r.chassisMass();
   if (!(chassis > 0.05 * r.rig.mass))
     throwInput(n.file, n.field("wheel_mass"), formatValue(r.wheelMass),
                "six wheels, two bogies and two rockers leave the chassis " + formatValue(chassis) + " kg of rig.mass " +

@@ -29,14 +29,12 @@ struct Layout {
   double originX = 0.0;          // the frame origin's x in the offsets' frame [m]
   double middleX = 0.0;          // the middle axles' mean x, rover frame [m]
   std::vector<Eigen::Vector2d> axle;  // per wheel, rover frame (x, y) [m]
-  std::vector<int> sideOf;       // per wheel: 0 or 1
 };
 
 Layout layoutOf(const MujocoRoverSpec& s) {
   const auto& o = s.rig.wheelOffsets;
   if (o.size() != 6) throw std::invalid_argument("mujoco rover: six wheels, three a side");
   Layout L;
-  L.sideOf.resize(6);
   for (int sd = 0; sd < 2; ++sd) {
     std::vector<int> idx;
     for (int k = 0; k < 6; ++k)
@@ -54,7 +52,6 @@ Layout layoutOf(const MujocoRoverSpec& s) {
     S.y = (o[std::size_t(idx[0])].y() + o[std::size_t(idx[1])].y() + o[std::size_t(idx[2])].y()) / 3.0;
     S.pivot = (xf + xm + xr) / 3.0;  // the centroid: front load = each bogie wheel's load
     S.bogie = 0.5 * (xm + xr);
-    for (int k : idx) L.sideOf[std::size_t(k)] = sd;
   }
   L.originX = 0.5 * (L.side[0].pivot + L.side[1].pivot);
   for (int sd = 0; sd < 2; ++sd) L.side[sd].pivot -= L.originX, L.side[sd].bogie -= L.originX;
@@ -89,10 +86,6 @@ std::string fmt(double v) {
 
 std::string vec(double a, double b, double c) { return fmt(a) + " " + fmt(b) + " " + fmt(c); }
 
-double chassisMass(const MujocoRoverSpec& s) {
-  return s.rig.mass - 6.0 * s.wheelMass - 2.0 * s.bogieMass - 2.0 * s.rockerMass;
-}
-
 // MuJoCo's loader keeps global state (for mj_saveLastXML): one model load at a time.
 std::mutex& loaderLock() {
   static std::mutex m;
@@ -116,7 +109,7 @@ void installMujocoHandlers() {
 
 std::string roverMjcf(const MujocoRoverSpec& s, double dt) {
   const Layout L = layoutOf(s);
-  const double r = s.rig.radius, wd = s.rig.width, mc = chassisMass(s);
+  const double r = s.rig.radius, wd = s.rig.width, mc = s.chassisMass();
   if (!(mc > 0)) throw std::invalid_argument("mujoco rover: the wheels, bogies and rockers weigh more than the rover");
   const double mw = s.wheelMass, mb = s.bogieMass, mr = s.rockerMass;
   const double steerMass = steered(s) ? std::min(0.2, 0.5 * mw) : 0.0;  // the steering link's part of a corner wheel

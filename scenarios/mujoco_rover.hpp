@@ -65,6 +65,9 @@ struct MujocoRoverSpec {
   // critical damping of the steering joint). MuJoCo's implicit integrator makes the velocity
   // servos stable at any gain; these hold the speeds to about 1e-5 of the rover's.
   double spinGain = 1e5, tetherGain = 1e8, steerGain = 2e3;
+
+  // What the chassis weighs: rig.mass less six wheels, two bogies and two rockers [kg].
+  double chassisMass() const { return rig.mass - 6.0 * wheelMass - 2.0 * bogieMass - 2.0 * rockerMass; }
 };
 
 // The MJCF of the rover for `dt` [s]: chassis, rockers, bogies, steering links and wheels
