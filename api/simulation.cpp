@@ -16,6 +16,9 @@ namespace scm {
 Simulation::Simulation(const Soil& soil, const TerrainOptions& t, const ModelOptions& options)
     : model_(std::make_unique<Model>()), world_(std::make_unique<World>()) {
   withSource("Simulation", "soil.", [&] { validateSoil(soil); });
+  if (options.contact.sidewall && !(soil.unitWeight > 0))
+    throwInput("Simulation", "soil.unit_weight", formatValue(soil.unitWeight),
+               "sidewall bulldozing (options.contact.sidewall) needs the soil's unit weight (N/m^3, > 0)");
   Model& m = *model_;
   m.soil = soil;
   m.options = options;
@@ -56,6 +59,9 @@ int Simulation::addSoil(const std::string& label, const Soil& soil, double thick
   if (over < 0 || std::size_t(over) >= model_->soilMap.size())
     throwInput("Simulation", "soils['" + label + "'].over", std::to_string(over),
                "no such soil (" + std::to_string(model_->soilMap.size()) + " so far, 0 the simulation's own)");
+  if (model_->options.contact.sidewall && !(soil.unitWeight > 0))
+    throwInput("Simulation", "soils['" + label + "'].unit_weight", formatValue(soil.unitWeight),
+               "sidewall bulldozing (options.contact.sidewall) needs the soil's unit weight (N/m^3, > 0)");
   MappedSoil s{label, soil, thickness, std::uint8_t(over)};
   return int(withSource("Simulation", "soils['" + label + "'].", [&] { return model_->soilMap.addSoil(s); }));
 }

@@ -39,6 +39,22 @@ class BodyModel {
   // bounds that stay tight as the body turns (the kinematics stage turns them).
   const std::vector<Box>& clusterBoxes() const { return clusterBoxes_; }
   const std::vector<Eigen::Vector3d>& vertexNormals() const { return vertexNormals_; }  // body frame
+  // Cluster c's triangles: clusterTriangles()[clusterBegin()[c] .. clusterBegin()[c + 1]).
+  const std::vector<std::uint32_t>& clusterTriangles() const { return clusterTriangles_; }
+  const std::vector<std::uint32_t>& clusterBegin() const { return clusterBegin_; }
+  // Per triangle: its unit normal in the body frame, pointing out of the body (the winding's,
+  // turned round for the whole mesh when its signed volume is negative).
+  const std::vector<Eigen::Vector3d>& faceNormals() const { return faceNormals_; }
+  // Per cluster: a cone that holds its triangles' normals (unit axis, half-angle [rad]), so that
+  // a pose can rule a cluster out of holding any near-vertical face without looking at each.
+  struct NormalCone {
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    double halfAngle = 3.2;  // > pi: every direction
+  };
+  const std::vector<NormalCone>& clusterCones() const { return clusterCones_; }
+  // faceNormals() in the order of clusterTriangles(), in float: a contiguous stream for the
+  // per-step test of which faces are near vertical.
+  const std::vector<Eigen::Vector3f>& clusterNormals() const { return clusterNormals_; }
 
  private:
   std::string name_;
@@ -46,6 +62,10 @@ class BodyModel {
   kernels::SurfaceMesh surface_;
   std::vector<Box> clusterBoxes_;
   std::vector<Eigen::Vector3d> vertexNormals_;
+  std::vector<std::uint32_t> clusterTriangles_, clusterBegin_;
+  std::vector<Eigen::Vector3d> faceNormals_;
+  std::vector<NormalCone> clusterCones_;
+  std::vector<Eigen::Vector3f> clusterNormals_;
   std::shared_ptr<const kernels::RayCaster> caster_;  // never changed after the build: copies share it
   double mu_, vEps_;
   bool muOfSoil_ = false;

@@ -57,6 +57,8 @@ class BodyState {
   }
   // Where the rays start and end and how they turn into the body frame.
   kernels::RayFrame rayFrame() const;
+  // Per cluster of the body model: its turned box's world bounds [m].
+  const std::vector<BodyModel::Box>& clusterBoxes() const { return boxes_; }
 
  private:
   friend void kinematics(const BodyModel& model, BodyState& state);

@@ -27,6 +27,10 @@ void validateSoil(const Soil& s) {
   finite("K", s.shearK);
   finite("reload_k0", s.reloadK0);
   finite("reload_au", s.reloadAu);
+  finite("unit_weight", s.unitWeight);
+  if (!(s.unitWeight >= 0.0 && s.unitWeight <= 3e4))
+    throwParameter("unit_weight", formatValue(s.unitWeight),
+                   "unit weight must be in [0, 3e4] N/m^3 (0: not given; 3e4: 3 t/m^3 under Earth's gravity, rock)");
   if (!(s.reloadK0 >= 0.0)) throwParameter("reload_k0", formatValue(s.reloadK0), "reloading stiffness k0 must be >= 0 Pa/m");
   if (!(s.reloadAu >= 0.0)) throwParameter("reload_au", formatValue(s.reloadAu), "reloading stiffness A_u must be >= 0 Pa/m^2");
   if (!(s.n > 0.0 && s.n <= 3.0)) throwParameter("n", formatValue(s.n), "sinkage exponent must be in (0, 3]");

@@ -19,6 +19,10 @@ struct Soil {
   // reloading (the soil answers at its old pressure as soon as it is touched again).
   double reloadK0 = 0.0;  // k0 [Pa/m], >= 0
   double reloadAu = 0.0;  // A_u [Pa/m^2], >= 0
+  // Unit weight gamma = rho g [N/m^3], [0, 3e4]: the weight in Hegedus' passive pressure on
+  // near-vertical faces (sidewall bulldozing, docs/model.md). 0: not given (a scene that
+  // switches sidewall bulldozing on refuses such a soil).
+  double unitWeight = 0.0;
 };
 
 // Throws ParameterError naming the parameter (n, kc, kphi, c, phi, repose, b_min, K) and its

@@ -1,12 +1,73 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "engine/step.hpp"
 #include "kernels/centrality.hpp"
 #include "kernels/contact_forces.hpp"
 #include "kernels/patches.hpp"
+#include "kernels/sidewall.hpp"
 
 namespace scm {
+namespace {
+
+// Sidewall bulldozing (docs/model.md): the faces steeper than the rays' 80 deg cap in the
+// clusters that reach below the soil's highest over the window, posed, through the kernel;
+// added to the body's resultant as its own part.
+void sidewallBulldozing(const Model& m, World& w, std::size_t b, const kernels::BodyMotion& motion) {
+  const BodyModel& bm = m.bodies[b];
+  const BodyState& body = w.bodies[b];
+  BodyScratch& s = w.scratch[b];
+  BodyContact& out = w.contacts[b];
+  const kernels::ContactSoil contact;
+  const double steep = contact.cosThetaMax;  // |n_z| below it: a face the rays' pressure does not bear
+  double top = -1e300;
+  for (double h : s.field.h) top = std::max(top, h);
+  const Eigen::Matrix3d R = body.pose().orientation.toRotationMatrix();
+  const TriangleMesh& mesh = bm.mesh();
+  const std::vector<BodyModel::Box>& boxes = body.clusterBoxes();
+  s.sidewallFaces.clear();
+  // A cluster's normals lie within its cone: it can hold a steep face only if the cone reaches
+  // the band of directions within 10 deg of horizontal (80 to 100 deg from the vertical).
+  const Eigen::Vector3d up = R.transpose() * Eigen::Vector3d::UnitZ();  // the vertical in the body frame
+  const double band = std::acos(steep);                                 // 80 deg
+  const Eigen::Vector3f upf = up.cast<float>();
+  const float steepf = float(steep) + 1e-6f;  // float rounding: the band's edge belongs to it
+  const std::vector<Eigen::Vector3f>& normals = bm.clusterNormals();
+  for (std::size_t c = 0; c + 1 < bm.clusterBegin().size() && c < boxes.size(); ++c) {
+    if (!(boxes[c].lo.z() < top)) continue;
+    const BodyModel::NormalCone& cone = bm.clusterCones()[c];
+    const double fromUp = std::acos(std::clamp(cone.axis.dot(up), -1.0, 1.0));
+    if (fromUp + cone.halfAngle < band || fromUp - cone.halfAngle > std::numbers::pi - band) continue;
+    for (std::uint32_t k = bm.clusterBegin()[c]; k < bm.clusterBegin()[c + 1]; ++k) {
+      if (!(std::abs(upf.dot(normals[k])) < steepf)) continue;  // n_z, without turning n
+      const std::uint32_t t = bm.clusterTriangles()[k];
+      if (!(std::abs(up.dot(bm.faceNormals()[t])) < steep)) continue;  // the same in double, at the band's edge
+      kernels::SidewallFace f;
+      double lowest = 1e300;
+      for (int v = 0; v < 3; ++v) {
+        f.p[v] = body.pose().position + R * mesh.vertices[mesh.triangles[t][v]];
+        lowest = std::min(lowest, f.p[v].z());
+      }
+      if (!(lowest < top)) continue;
+      f.n = R * bm.faceNormals()[t];
+      s.sidewallFaces.push_back(f);
+    }
+  }
+  const Soil& soil = soilOf(m, out.soil);  // with a soil map: the soil under most of the footprint
+  const kernels::SidewallSoil law = kernels::sidewallSoil(soil.c, soil.phi, soil.unitWeight, soil.shearK);
+  const kernels::SidewallResult r =
+      kernels::sidewallForces(s.sidewallFaces, s.field.win, s.field.h, law, motion, w.dt, s.sidewall, s.sidewallScratch);
+  if (!r.total.force.allFinite() || !r.total.moment.allFinite()) {  // a NaN face: counted, not spread
+    if (out.nonFinite++ == 0) out.firstNonFinite = 0;
+    return;
+  }
+  out.contact.sidewall = r.total;
+  out.contact.total.force += r.total.force;
+  out.contact.total.moment += r.total.moment;
+}
+
+}  // namespace
 
 void contactForces(const Model& m, World& w, std::size_t b) {
   const BodyState& body = w.bodies[b];
@@ -15,7 +76,10 @@ void contactForces(const Model& m, World& w, std::size_t b) {
   out = BodyContact{};
   s.soilShares.clear();
   const std::size_t n = s.field.win.size();
-  if (n == 0) return;
+  if (n == 0) {
+    s.sidewall.j.clear();  // off the soil: the side walls' push is forgotten
+    return;
+  }
   s.gamma.resize(n);
   s.pressure.resize(n);
   s.force.resize(n);
@@ -130,6 +194,8 @@ void contactForces(const Model& m, World& w, std::size_t b) {
     }
     out.contact.total = clean;
   }
+  // After the nodes' check: their clean resultant above does not hold the faces' part.
+  if (m.options.contact.sidewall) sidewallBulldozing(m, w, b, motion);
 }
 
 }  // namespace scm

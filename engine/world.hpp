@@ -17,6 +17,7 @@
 #include "kernels/erosion.hpp"
 #include "kernels/footprint.hpp"
 #include "kernels/patches.hpp"
+#include "kernels/sidewall.hpp"
 
 namespace scm {
 
@@ -74,6 +75,11 @@ struct BodyScratch {
   std::vector<double> shearBefore, shearAfter, shearLast;
   kernels::Window shearWindow;
   kernels::TraceScratch trace;          // the traced sub-cell footprint's buffers
+  // Sidewall bulldozing: this step's steep faces below the soil's highest, the ground-fixed
+  // displacement they have pushed the soil beside them, and the kernel's buffers.
+  std::vector<kernels::SidewallFace> sidewallFaces;
+  kernels::SidewallState sidewall;
+  kernels::SidewallScratch sidewallScratch;
   kernels::NodeRayHints rayHints;       // last step's hit triangle per node (node rays' fast path)
   std::uint64_t footprintSteps = 0;     // sub-cell footprints computed
   std::uint64_t footprintFallbacks = 0; // of those, the ones the trace left to the sampled lattice

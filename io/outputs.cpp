@@ -286,19 +286,20 @@ nlohmann::json writeRigOutputs(const std::string& dir, const SceneSpec& scene, c
 nlohmann::json writeSteerOutputs(const std::string& dir, const SceneSpec& scene, const std::vector<SweepPoint>& sweep) {
   std::ostringstream table;
   table << "slip_angle_rad,lateral_force_N,aligning_moment_Nm,sinkage_m,drawbar_pull_N,torque_Nm,vertical_force_N,"
-           "vertical_force_min_N,vertical_force_max_N,contact_lost_share,sinkage_trend_m_per_s,slip\n";
+           "vertical_force_min_N,vertical_force_max_N,contact_lost_share,sinkage_trend_m_per_s,slip,sidewall_force_N\n";
   nlohmann::json list = nlohmann::json::array();
   for (const SweepPoint& p : sweep) {
     table << num(p.slipAngle) << ',' << num(p.lateralForce) << ',' << num(p.aligningMoment) << ',' << num(p.sinkage)
           << ',' << num(p.drawbarPull) << ',' << num(p.torque) << ',' << num(p.verticalForce) << ','
           << num(p.verticalForceMin) << ',' << num(p.verticalForceMax) << ',' << num(p.contactLostShare) << ','
-          << num(p.sinkageTrend) << ',' << num(p.slip) << '\n';
+          << num(p.sinkageTrend) << ',' << num(p.slip) << ',' << num(p.sidewallForce) << '\n';
     nlohmann::json wheels = nlohmann::json::array();
     for (std::size_t k = 0; k < p.wheels.size(); ++k) {
       const RigWheelSample& w = p.wheels[k];
       wheels.push_back({{"x_offset", scene.wheelRig().rig.wheelOffsets[k].x()},
                         {"y_offset", scene.wheelRig().rig.wheelOffsets[k].y()},
                         {"lateral_force", w.lateralForce}, {"aligning_moment", w.aligningMoment},
+                        {"sidewall_force", w.sidewallForce},
                         {"drawbar_pull", w.drawbarPull}, {"vertical_force", w.verticalForce}, {"sinkage", w.sinkage},
                         {"sinkage_below_met_surface", w.sinkageBelowMet}});
     }
@@ -306,6 +307,7 @@ nlohmann::json writeSteerOutputs(const std::string& dir, const SceneSpec& scene,
                     {"slip_angle", p.slipAngle},
                     {"lateral_force", p.lateralForce},
                     {"aligning_moment", p.aligningMoment},
+                    {"sidewall_force", p.sidewallForce},
                     {"sinkage", p.sinkage},
                     {"drawbar_pull", p.drawbarPull},
                     {"torque", p.torque},

@@ -459,6 +459,7 @@ ModelOptions readOptions(const JsonNode& o) {
                               ? kernels::PressureDirection::Normal
                               : kernels::PressureDirection::Vertical;
   opt.contact.bulldozing = o.boolean("bulldozing", true);
+  opt.contact.sidewall = o.boolean("sidewall_bulldozing", false);
   opt.contact.friction = o.boolean("friction", true);
   opt.contact.frictionModel = o.choice("friction_model", {"coulomb", "janosi"}, "coulomb") == "coulomb"
                                   ? kernels::FrictionModel::Coulomb
@@ -517,6 +518,15 @@ SceneSpec readScene(const std::string& path, bool force) {
   }
   readTerrain(root.child("terrain"), s.model);
   if (root.has("soil_map")) readSoilMap(root.child("soil_map"), path, s.model);
+  if (s.model.options.contact.sidewall)
+    for (std::size_t k = 0; k < std::max<std::size_t>(1, s.model.soilMap.size()); ++k) {
+      const Soil& soil = soilOf(s.model, k);
+      if (!(soil.unitWeight > 0))
+        throwInput(path, "options.sidewall_bulldozing", "true",
+                   "sidewall bulldozing needs the soil's unit_weight (N/m^3, > 0); " +
+                       (soil.name.empty() ? std::string(k == 0 ? "the scene's soil" : "a mapped soil") : "soil '" + soil.name + "'") +
+                       (k == 0 && !s.soilFile.empty() ? " (" + s.soilFile + ")" : "") + " has none");
+    }
   // What press and wheel_rig scenes share (read as a press scene; a rig takes its one body).
   PrescribedScene ps;
   int seriesEvery = 1;

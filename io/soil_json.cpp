@@ -22,6 +22,7 @@ SoilRecord readSoil(const JsonNode& node) {
   s.shearK = node.number("K", s.shearK);
   s.reloadK0 = node.number("reload_k0", 0.0);
   s.reloadAu = node.number("reload_au", 0.0);
+  s.unitWeight = node.number("unit_weight", 0.0);
   r.source = node.string("source", "");
   r.confidence = node.string("confidence", "");
   withSource(node.file, node.path.empty() ? "" : node.path + ".", [&] { validateSoil(s); });

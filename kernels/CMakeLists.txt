@@ -9,6 +9,7 @@ add_library(scm_kernels STATIC
   footprint_rays.cpp
   footprint_subcell.cpp
   footprint_traced.cpp
+  sidewall.cpp
   marching_squares.cpp
   patches.cpp
   ray_caster.cpp

@@ -36,6 +36,9 @@ struct ContactSwitches {
   bool bulldozing = true;
   bool friction = true;
   FrictionModel frictionModel = FrictionModel::Coulomb;
+  // Hegedus' lateral bulldozing on faces steeper than 80 deg (kernels/sidewall.hpp), which
+  // vertical rays cannot see: a wheel's side walls, a grouser's flanks. Off by default.
+  bool sidewall = false;
 };
 
 // Janosi-Hanamoto state: each node's accumulated shear displacement j [m] (window-indexed),
@@ -100,6 +103,7 @@ struct Wrench {
 struct ContactResult {
   Wrench total;
   Wrench sinkage, bulldozing, friction;  // parts of the total, eqs (5), (6), (7)
+  Wrench sidewall;                        // part of the total: the steep faces' bulldozing (kernels/sidewall.hpp)
   std::size_t clampedPatches = 0;         // patches whose b* was raised to b_min
 };
 

@@ -62,12 +62,13 @@ PYBIND11_MODULE(_scm, m) {
 
 Simulation(soil, spacing, size, origin=(0, 0), height=0, dem=None, dem_offset=(0, 0),
 dem_z_offset=0, footprint="subcell", deposition=True, erosion=True, bulldozing=True,
-friction=True): soil is a soil file (datasets/soils/); spacing, size, origin in m; dem a raster
+friction=True, sidewall_bulldozing=False): soil is a soil file (datasets/soils/); spacing, size,
+origin in m; sidewall_bulldozing needs the soil's unit_weight; dem a raster
 GDAL reads as the base surface. Per step: set_pose, set_twist, step(dt), then wrench(body).)")
       .def(py::init([](const std::string& soil, double spacing, std::array<double, 2> size,
                        std::array<double, 2> origin, double height, std::optional<std::string> dem,
                        std::array<double, 2> demOffset, double demZOffset, const std::string& footprint,
-                       bool deposition, bool erosion, bool bulldozing, bool friction) {
+                       bool deposition, bool erosion, bool bulldozing, bool friction, bool sidewall) {
              scm::TerrainOptions t;
              t.spacing = spacing, t.size = size, t.origin = origin, t.height = height;
              if (dem) t.dem = *dem;
@@ -75,13 +76,14 @@ GDAL reads as the base surface. Per step: set_pose, set_twist, step(dt), then wr
              scm::ModelOptions o;
              o.footprint = footprintFrom(footprint);
              o.deformation.deposition = deposition, o.deformation.erosion = erosion;
-             o.contact.bulldozing = bulldozing, o.contact.friction = friction;
+             o.contact.bulldozing = bulldozing, o.contact.friction = friction, o.contact.sidewall = sidewall;
              return scm::Simulation(scm::Simulation::readSoil(soil), t, o);
            }),
            py::arg("soil"), py::arg("spacing"), py::arg("size"), py::arg("origin") = std::array<double, 2>{0, 0},
            py::arg("height") = 0.0, py::arg("dem") = py::none(), py::arg("dem_offset") = std::array<double, 2>{0, 0},
            py::arg("dem_z_offset") = 0.0, py::arg("footprint") = "subcell", py::arg("deposition") = true,
-           py::arg("erosion") = true, py::arg("bulldozing") = true, py::arg("friction") = true)
+           py::arg("erosion") = true, py::arg("bulldozing") = true, py::arg("friction") = true,
+           py::arg("sidewall_bulldozing") = false)
       .def(
           "add_body",
           [](scm::Simulation& s, const std::string& name,

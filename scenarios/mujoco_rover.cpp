@@ -408,6 +408,7 @@ struct MujocoRoverRun::Impl {
       s.sinkage = std::max(s.sinkage, c.maxSinkage);
       s.lateralForce += F.dot(axle);
       s.aligningMoment += c.contact.total.moment.z();
+      s.sidewallForce += c.contact.sidewall.force.dot(axle);
       if (perWheel) {
         const Eigen::Vector3d ahead = p.position + spec.rig.radius * along;
         const double met = laneHeight(m, w, ahead.x(), ahead.y(), 0.5 * spec.rig.width);

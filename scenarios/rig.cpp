@@ -193,6 +193,7 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
     s.sinkage = std::max(s.sinkage, c.maxSinkage);
     s.lateralForce += c.contact.total.force.dot(axle_);
     s.aligningMoment += c.contact.total.moment.z();
+    s.sidewallForce += c.contact.sidewall.force.dot(axle_);
     soilTorque += axleMoment;
     if (perWheel) {
       const Eigen::Vector3d axle = w_.bodies[k].pose().position;
@@ -200,7 +201,7 @@ RigSample RigRun::step(std::vector<RigWheelSample>* perWheel) {
       (*perWheel)[k] = {c.contact.total.force.x(), -axleMoment, Fz, c.maxSinkage,
                         -(c.contact.sinkage.force.x() + c.contact.bulldozing.force.x()), met,
                         met - (axle.z() - rig_.radius), c.bstar, c.contact.total.force.dot(axle_),
-                        c.contact.total.moment.z()};
+                        c.contact.total.moment.z(), c.contact.sidewall.force.dot(axle_)};
     }
   }
   if (rig_.spin != RigSpin::Prescribed) {

@@ -58,6 +58,7 @@ struct RigSample {
   // the axle's centre (+z) [N m]: the lateral force and the self-aligning moment.
   double lateralForce = 0.0;
   double aligningMoment = 0.0;
+  double sidewallForce = 0.0;  // the part of lateralForce that the side walls' bulldozing carries [N]
   // With a soil map (Model::soilMap), the first wheel's: the soil under most of its footprint
   // (index), and the share of its vertical force that the nodes of other soils carry (0 on
   // one soil; > 0 while the footprint spans two).
@@ -75,18 +76,19 @@ struct RigWheelSample {
   double surfaceAhead = 0.0, sinkageBelowMet = 0.0;
   double bstar = 0.0;  // b* = 2A/U of its largest patch, eq (2) (0: no contact) [m]
   double lateralForce = 0.0, aligningMoment = 0.0;  // as RigSample's, this wheel's [N], [N m]
+  double sidewallForce = 0.0;                       // as RigSample's, this wheel's [N]
 
   // Sums and scaling, for means over a window.
   RigWheelSample& operator+=(const RigWheelSample& o) {
     drawbarPull += o.drawbarPull, torque += o.torque, verticalForce += o.verticalForce, sinkage += o.sinkage;
     rolling += o.rolling, surfaceAhead += o.surfaceAhead, sinkageBelowMet += o.sinkageBelowMet, bstar += o.bstar;
-    lateralForce += o.lateralForce, aligningMoment += o.aligningMoment;
+    lateralForce += o.lateralForce, aligningMoment += o.aligningMoment, sidewallForce += o.sidewallForce;
     return *this;
   }
   RigWheelSample& operator*=(double f) {
     drawbarPull *= f, torque *= f, verticalForce *= f, sinkage *= f;
     rolling *= f, surfaceAhead *= f, sinkageBelowMet *= f, bstar *= f;
-    lateralForce *= f, aligningMoment *= f;
+    lateralForce *= f, aligningMoment *= f, sidewallForce *= f;
     return *this;
   }
 };

@@ -41,6 +41,7 @@ void SweepAccumulator::add(const RigSample& s, const std::vector<RigWheelSample>
   p.verticalForce += s.verticalForce;
   p.lateralForce += s.lateralForce;
   p.aligningMoment += s.aligningMoment;
+  p.sidewallForce += s.sidewallForce;
   p.drawbarPullMin = std::min(p.drawbarPullMin, s.drawbarPull);
   p.drawbarPullMax = std::max(p.drawbarPullMax, s.drawbarPull);
   p.torqueMin = std::min(p.torqueMin, s.torque);
@@ -75,6 +76,7 @@ SweepPoint SweepAccumulator::finish(bool measuredSlip) const {
     p.verticalForce /= n;
     p.lateralForce /= n;
     p.aligningMoment /= n;
+    p.sidewallForce /= n;
     p.measuredSlip = measuredSlip_ / n;
     if (measuredSlip) p.slip = p.measuredSlip;  // the slip the wheel found
   } else {

@@ -20,6 +20,7 @@ struct SweepPoint {
   double slipAngle = 0.0;       // the rig's slip angle [rad]
   double lateralForce = 0.0;    // mean soil force along the wheels' axle [N] (RigSample)
   double aligningMoment = 0.0;  // mean soil moment about the vertical through the axles [N m]
+  double sidewallForce = 0.0;   // the side walls' part of lateralForce [N] (sidewall bulldozing)
   // Whether the window can be trusted: the share of its steps in which some wheel had no
   // vertical force (bouncing that a mean would hide), and the sinkage's trend (least-squares
   // slope over the window [m/s]: a wheel still sinking or rising is not steady).

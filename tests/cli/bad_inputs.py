@@ -212,7 +212,8 @@ def build():
     # --- soil parameters ---------------------------------------------------------------------
     for key, values in [("n", [0, -1, 4]), ("kc", [-1e9, -1e7, 1e300]), ("kphi", [0, -1, 1e300]),
                         ("c", [-1, 1e12]), ("phi", [90, -5, 120]), ("repose", [95, -1]), ("b_min", [0, -0.02, 5]),
-                        ("K", [0, -0.01, 10]), ("reload_k0", [-1]), ("reload_au", [-1e9])]:
+                        ("K", [0, -0.01, 10]), ("reload_k0", [-1]), ("reload_au", [-1e9]),
+                        ("unit_weight", [-1, 1e5])]:
         for v in values:
             case("soil parameters", "%s_%g" % (key, v), with_(PRESS, "soil." + key, v), ["'soil." + key + "'"])
     soil_file = dict(SOIL, kphi=-1)
@@ -224,6 +225,14 @@ def build():
     case("soil parameters", "file_is_directory", with_(PRESS, "soil", "."), ["directory"])
     case("soil parameters", "file_malformed", with_(PRESS, "soil", "soil.json"), ["soil.json", "malformed"],
          files={"soil.json": b'{"n": 0.6,'})
+    # --- sidewall bulldozing: Hegedus' law needs the soil's unit weight ------------------------
+    SIDE = with_(RIG, "options", {"sidewall_bulldozing": True})
+    case("sidewall bulldozing", "no_unit_weight", SIDE, ["'options.sidewall_bulldozing'", "unit_weight"])
+    case("sidewall bulldozing", "no_unit_weight_in_file", with_(SIDE, "soil", "soil.json"),
+         ["'options.sidewall_bulldozing'", "unit_weight", "soil.json"], files={"soil.json": SOIL})
+    case("sidewall bulldozing", "not_boolean", with_(SIDE, "options.sidewall_bulldozing", "yes"),
+         ["'options.sidewall_bulldozing'"])
+    case("sidewall bulldozing", "unit_weight_nan", with_(SIDE, "soil.unit_weight", "NaN"), ["'soil.unit_weight'"])
     # --- the MuJoCo rover ----------------------------------------------------------------------
     ROVER = with_(with_(with_(RIG, "scenario", "mujoco_rover"), "rig.wheels",
                         [[0.35, -0.3], [0, -0.3], [-0.35, -0.3], [0.35, 0.3], [0, 0.3], [-0.35, 0.3]]),

@@ -69,6 +69,37 @@ def test_a_soil_laid_by_a_polygon_carries_the_plate_higher():
         sim.lay_soil(1, [(0, 0), (1, 0)])
 
 
+def test_sidewall_bulldozing_pushes_back_on_a_plate_slid_sideways():
+    lateral = []
+    for sidewall in (False, True):
+        sim = scm.Simulation(SOIL, spacing=0.005, size=(0.4, 0.4), origin=(-0.2, -0.2), deposition=False,
+                             erosion=False, sidewall_bulldozing=sidewall)
+        v, t = plate()
+        body = sim.add_body("plate", v, t)
+        for k in range(1, 11):  # 1 cm down, then 1 cm along +x
+            sim.set_pose(body, (0.0, 0.0, -0.001 * k))
+            sim.set_twist(body, (0.0, 0.0, -0.1))
+            sim.step(0.01)
+        for k in range(1, 11):
+            sim.set_pose(body, (0.001 * k, 0.0, -0.01))
+            sim.set_twist(body, (0.1, 0.0, 0.0))
+            sim.step(0.01)
+        lateral.append(sim.wrench(body)["force"][0])
+    # The plate's leading face, 1 cm deep, pushes the soil ahead of it: Hegedus' passive pressure
+    # D1 (c h + D2 gamma h^2 / 2) over its 0.1 m, a third mobilised after 1 cm (K 0.025 m).
+    soil = scm_soil()
+    phi = np.radians(soil["phi"])
+    xc = np.pi / 4 - phi / 2
+    d1 = 1 / np.tan(xc) + np.tan(xc + phi)
+    d2 = 1 / np.tan(xc) + np.tan(phi) / np.tan(xc) ** 2
+    h = 0.01
+    full = d1 * (soil["c"] * h + d2 * soil["unit_weight"] * h * h / 2) * 0.1
+    assert lateral[1] - lateral[0] == pytest.approx(-full * (1 - np.exp(-0.01 / soil["K"])), rel=0.05)
+    lete = os.path.join(SOURCE, "datasets", "soils", "lete-sand.json")
+    with pytest.raises(scm.InputError, match="unit_weight"):
+        scm.Simulation(lete, spacing=0.01, size=(0.4, 0.4), sidewall_bulldozing=True)
+
+
 def scm_soil():
     import json
     return json.load(open(SOIL))
