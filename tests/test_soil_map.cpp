@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <utility>
 
 #include "engine/mesh_generators.hpp"
 #include "engine/step.hpp"
@@ -118,7 +119,8 @@ struct Crossing {
   std::vector<double> contactLength;  // per step: footprint area / wheel width [m]
 };
 
-Crossing rigRun(const std::function<void(scm::Model&)>& soils) {
+// dt [s], steps: the wheel starts at x = -0.1 m and runs at 0.1 m/s.
+Crossing rigRun(const std::function<void(scm::Model&)>& soils, double dt = 0.01, int steps = 1000) {
   scm::Model m = scm::testing::drySandTerrain(0.005, 261, 81, -0.3, -0.2);
   m.options.centrality = scm::kernels::Centrality::Uniform;
   m.options.contact.friction = false;
@@ -133,20 +135,43 @@ Crossing rigRun(const std::function<void(scm::Model&)>& soils) {
   scm::World w;
   scm::addBody(m, w, scm::BodyModel("wheel", scm::makeWheel(0.15, 0.1, 720, 20), 0.5, 0.005));
   Crossing c;
-  scm::RigRun run(m, w, rig, 0.01);
-  for (int k = 0; k < 1000; ++k) {
+  scm::RigRun run(m, w, rig, dt);
+  for (int k = 0; k < steps; ++k) {
     c.samples.push_back(run.step());
     c.contactLength.push_back(w.contacts[0].area / 0.1);
   }
   return c;
 }
 
-Crossing crossing(int which, double xb) {
-  return rigRun([&](scm::Model& m) {
-    const scm::Soil lete = shippedSoil("lete-sand.json");
-    if (which == 1) m.soil = lete;
-    if (which == 2) m.soilMap.addPolygon(rectangle(m.soilMap.addSoil({"lete", lete}), xb, -1.0, 2.0, 1.0));
-  });
+Crossing crossing(int which, double xb, double dt = 0.01, int steps = 1000) {
+  return rigRun(
+      [&](scm::Model& m) {
+        const scm::Soil lete = shippedSoil("lete-sand.json");
+        if (which == 1) m.soil = lete;
+        if (which == 2) m.soilMap.addPolygon(rectangle(m.soilMap.addSoil({"lete", lete}), xb, -1.0, 2.0, 1.0));
+      },
+      dt, steps);
+}
+
+// The mean contact length (footprint area over the width) past x = 0.1 m [m].
+double contactLength(const Crossing& c) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < c.samples.size(); ++k)
+    if (c.samples[k].x > 0.1) sum += c.contactLength[k], ++n;
+  return sum / n;
+}
+
+// Where the crossing's sinkage has gone 10 % and 90 % of the way from zDry to zLete [m].
+std::pair<double, double> transition(const std::vector<scm::RigSample>& both, double zDry, double zLete) {
+  double x10 = NAN, x90 = NAN;
+  for (const scm::RigSample& s : both) {
+    if (s.x < 0.1) continue;  // the load's ramp
+    const double f = (zDry - s.sinkage) / (zDry - zLete);
+    if (std::isnan(x10) && f >= 0.1) x10 = s.x;
+    if (std::isnan(x90) && f >= 0.9) x90 = s.x;
+  }
+  return {x10, x90};
 }
 
 double meanSinkage(const std::vector<scm::RigSample>& s, double xa, double xb) {
@@ -168,13 +193,6 @@ TEST(SoilMap, AWheelCrossingFromDrySandIntoLeteSinksAsEachSoilAlone) {
   const double r = 0.15, front = std::sqrt(2 * r * zDry - zDry * zDry);
   // Its contact length on each soil alone as the engine finds it: the footprint's area over
   // the width.
-  auto contactLength = [](const Crossing& c) {
-    double sum = 0;
-    int n = 0;
-    for (std::size_t k = 0; k < c.samples.size(); ++k)
-      if (c.samples[k].x > 0.1) sum += c.contactLength[k], ++n;
-    return sum / n;
-  };
   const double length = contactLength(cd), lengthLete = contactLength(cl);
   // Until its front reaches the border the wheel is on dry sand alone: the same numbers.
   for (std::size_t k = 0; k < both.size(); ++k)
@@ -184,14 +202,8 @@ TEST(SoilMap, AWheelCrossingFromDrySandIntoLeteSinksAsEachSoilAlone) {
   // Past it by a contact length, LETE sand alone's sinkage over the same stretch.
   const double xa = xb + front + 0.05;
   EXPECT_NEAR(meanSinkage(both, xa, 0.85), meanSinkage(lete, xa, 0.85), 0.01 * zLete);
-  // The transition, from 10 % to 90 % of the way between them, no wider than the contact length.
-  double x10 = NAN, x90 = NAN;
-  for (const scm::RigSample& s : both) {
-    if (s.x < 0.1) continue;  // the load's ramp
-    const double f = (zDry - s.sinkage) / (zDry - zLete);
-    if (std::isnan(x10) && f >= 0.1) x10 = s.x;
-    if (std::isnan(x90) && f >= 0.9) x90 = s.x;
-  }
+  // The transition, from 10 % to 90 % of the way between them.
+  const auto [x10, x90] = transition(both, zDry, zLete);
   std::printf("sinkage: dry sand %.3f mm, LETE %.3f mm; contact length: dry sand %.1f mm (half chord %.1f mm), LETE %.1f mm; "
               "10 %% of the change at x %.4f m, 90 %% at %.4f m: %.1f mm\n",
               1e3 * zDry, 1e3 * zLete, 1e3 * length, 1e3 * front, 1e3 * lengthLete, x10, x90, 1e3 * (x90 - x10));
@@ -201,6 +213,24 @@ TEST(SoilMap, AWheelCrossingFromDrySandIntoLeteSinksAsEachSoilAlone) {
   EXPECT_GT(x10, xb - length - 0.005);
   EXPECT_LT(x90, xb + lengthLete + 0.005);
   EXPECT_LT(x90 - x10, length + lengthLete);
+}
+
+TEST(SoilMap, OnceTheStepIsSmallTheCrossingIsNoWiderThanTheContactLength) {
+  // At dt 0.01 s the 10-90 % transition is 5 % wider than the dry-sand contact (the test above):
+  // each step moves the wheel 1 mm and its carriage lags the climb. At 1 ms, over x up to 0.6 m,
+  // it is no wider than the contact length, the criterion.
+  const double xb = 0.4, dt = 0.001;
+  const int steps = 7000;
+  const Crossing cd = crossing(0, xb, dt, steps), cl = crossing(1, xb, dt, steps), cb = crossing(2, xb, dt, steps);
+  const double zDry = meanSinkage(cd.samples, 0.1, 0.6), zLete = meanSinkage(cl.samples, 0.1, 0.6);
+  const double length = contactLength(cd);
+  const auto [x10, x90] = transition(cb.samples, zDry, zLete);
+  std::printf("dt 1 ms: sinkage dry sand %.3f mm, LETE %.3f mm; dry-sand contact length %.1f mm; 10 %% at x %.4f m, "
+              "90 %% at %.4f m: %.1f mm\n",
+              1e3 * zDry, 1e3 * zLete, 1e3 * length, x10, x90, 1e3 * (x90 - x10));
+  ASSERT_FALSE(std::isnan(x10) || std::isnan(x90));
+  EXPECT_LT(x90 - x10, length);
+  EXPECT_GT(x10, xb - length - 0.005);  // it starts as the contact's front meets the border
 }
 
 }  // namespace
