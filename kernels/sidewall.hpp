@@ -68,9 +68,10 @@ struct SidewallResult {
 // between its vertices' depths; its submerged part is clipped exactly. Each face's soil node (the
 // node nearest to its submerged centroid one cell out) accumulates j += v_n dt (v_n the fastest
 // face's speed into the soil there, negative when it draws back; j >= 0), a node new to the
-// faces taking the j of the node under the face (the row it pushed before: the pushed soil
-// moves with the face), and the face carries p (1 - exp(-j / K)) along -n. Serial, in face
-// order: the same numbers on any thread count.
+// faces taking the j of its neighbour one cell back toward the face (the row pushed before: the
+// pushed soil moves with the face; never a neighbour downstream along the face, whose soil the
+// face has passed), and the face carries p (1 - exp(-j / K)) along -n. Serial, in face order:
+// the same numbers on any thread count.
 SidewallResult sidewallForces(const std::vector<SidewallFace>& faces, const Window& win, const std::vector<double>& h,
                               const SidewallSoil& soil, const BodyMotion& motion, double dt, SidewallState& state,
                               SidewallScratch& scratch);
