@@ -54,25 +54,25 @@ BodyModel::BodyModel(std::string name, TriangleMesh mesh, double mu, double vEps
   for (std::size_t c = 0; c <= count; ++c) clusterBegin_.push_back(std::uint32_t(c * nt / count));
   // Outward face normals: the winding's, turned round when the mesh's signed volume says it
   // winds inward.
-  faceNormals_.resize(nt);
-  double volume = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    const Eigen::Vector3d& a = mesh_.vertices[mesh_.triangles[t][0]];
-    const Eigen::Vector3d& b = mesh_.vertices[mesh_.triangles[t][1]];
-    const Eigen::Vector3d& c = mesh_.vertices[mesh_.triangles[t][2]];
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    volume += a.dot(b.cross(c));
-    const double len = cross.norm();
-    faceNormals_[t] = len > 0 ? Eigen::Vector3d(cross / len) : Eigen::Vector3d::Zero();
-  }
-  if (volume < 0)
+  faceNormals_ = mesh_.faceNormals();
+  if (mesh_.signedVolume() < 0)
     for (Eigen::Vector3d& n : faceNormals_) n = -n;
   clusterNormals_.resize(nt);
   for (std::size_t k = 0; k < nt; ++k) clusterNormals_[k] = faceNormals_[clusterTriangles_[k]].cast<float>();
+  // Per cluster: its box, and the cone round the mean of its normals that holds them all.
   clusterCones_.assign(count, NormalCone{});
   for (std::size_t c = 0; c < count; ++c) {
+    Box b{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (std::size_t k = clusterBegin_[c]; k < clusterBegin_[c + 1]; ++k) sum += faceNormals_[clusterTriangles_[k]];
+    for (std::size_t k = clusterBegin_[c]; k < clusterBegin_[c + 1]; ++k) {
+      const std::uint32_t t = clusterTriangles_[k];
+      for (auto v : mesh_.triangles[t]) {
+        b.lo = b.lo.cwiseMin(mesh_.vertices[v]);
+        b.hi = b.hi.cwiseMax(mesh_.vertices[v]);
+      }
+      sum += faceNormals_[t];
+    }
+    clusterBoxes_.push_back(b);
     if (!(sum.norm() > 1e-9)) continue;  // normals that cancel: no cone narrower than everything
     NormalCone& cone = clusterCones_[c];
     cone.axis = sum.normalized();
@@ -80,15 +80,6 @@ BodyModel::BodyModel(std::string name, TriangleMesh mesh, double mu, double vEps
     for (std::size_t k = clusterBegin_[c]; k < clusterBegin_[c + 1]; ++k)
       cone.halfAngle = std::max(cone.halfAngle, std::acos(std::clamp(cone.axis.dot(faceNormals_[clusterTriangles_[k]]), -1.0, 1.0)));
     cone.halfAngle += 1e-9;  // rounding
-  }
-  for (std::size_t c = 0; c < count; ++c) {
-    Box b{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
-    for (std::size_t k = c * nt / count; k < (c + 1) * nt / count; ++k)
-      for (auto v : mesh_.triangles[keyed[k].second]) {
-        b.lo = b.lo.cwiseMin(mesh_.vertices[v]);
-        b.hi = b.hi.cwiseMax(mesh_.vertices[v]);
-      }
-    clusterBoxes_.push_back(b);
   }
 }
 

@@ -32,6 +32,23 @@ std::vector<Eigen::Vector3d> TriangleMesh::vertexNormals() const {
   return n;
 }
 
+std::vector<Eigen::Vector3d> TriangleMesh::faceNormals() const {
+  std::vector<Eigen::Vector3d> n(triangles.size());
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    const auto& t = triangles[k];
+    const Eigen::Vector3d fn = (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+    const double len = fn.norm();
+    n[k] = len > 0 ? Eigen::Vector3d(fn / len) : Eigen::Vector3d::Zero();
+  }
+  return n;
+}
+
+double TriangleMesh::signedVolume() const {
+  double six = 0.0;  // sum of a . (b x c): six times the volume
+  for (const auto& t : triangles) six += vertices[t[0]].dot(vertices[t[1]].cross(vertices[t[2]]));
+  return six / 6.0;
+}
+
 std::size_t validateMesh(TriangleMesh& mesh, const std::string& where) {
   if (mesh.vertices.empty() || mesh.triangles.empty())
     throwInput(where, "mesh", std::to_string(mesh.triangles.size()) + " triangles", "mesh is empty");

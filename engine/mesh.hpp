@@ -15,6 +15,8 @@ struct TriangleMesh {
   Eigen::Vector3d lower() const;  // axis-aligned bounds in the body frame [m]
   Eigen::Vector3d upper() const;
   std::vector<Eigen::Vector3d> vertexNormals() const;  // area-weighted, unit
+  std::vector<Eigen::Vector3d> faceNormals() const;    // per triangle, unit, by its winding (0: degenerate)
+  double signedVolume() const;  // [m^3]: > 0 for a closed mesh wound outward
 };
 
 // Rejects an empty mesh, a non-finite vertex, an out-of-range index, or a mesh whose every
