@@ -78,6 +78,10 @@ void ErosionTiles::grow() {
 int ErosionTiles::load(const ErosionTileKey& key, ErosionSource& source) {
   Bucket* b = find(key);
   if (b->stamp == stamp_) return b->slot;
+  return claim(b, key, source, true);
+}
+
+int ErosionTiles::claim(Bucket* b, const ErosionTileKey& key, ErosionSource& source, bool now) {
   if (2 * (count_ + outside_.size() + 1) > table_.size()) {
     grow();
     b = find(key);
@@ -93,31 +97,56 @@ int ErosionTiles::load(const ErosionTileKey& key, ErosionSource& source) {
     marks_.resize(n * std::size_t(side_)), heldScratch_.resize(area_);
   }
   if (perSoil_ && soil_.size() < h_.size()) soil_.resize(h_.size());
-  std::int64_t* h = &h_[t * area_];
   b->key = key, b->stamp = stamp_;
-  if (!source.load(key.ti, key.tj, h, heldScratch_.data())) {
+  const bool inside = now ? source.load(key.ti, key.tj, &h_[t * area_], heldScratch_.data()) : source.inDomain(key.ti, key.tj);
+  if (!inside) {
     b->slot = -1;
     outside_.push_back(key);
     return -1;
   }
   b->slot = int(t);
   ++count_;
-  if (perSoil_) source.soils(key.ti, key.tj, &soil_[t * area_]);
   keys_[t] = key;
-  for (std::size_t k = 0; k < area_; ++k)
-    if (heldScratch_[k]) h[k] = kHeld;
-  std::copy(h, h + area_, &h0_[t * area_]);
-  std::fill(&pending_[t * area_], &pending_[(t + 1) * area_], 0);
-  std::fill(&marks_[t * std::size_t(side_)], &marks_[(t + 1) * std::size_t(side_)], 0);
-  apronMarks_[t].fill(0);
-  inPass_[t] = 0;
-  pass_[t] = Pass{0, kNone, 0, 0};
+  if (now) fill(t, source, heldScratch_.data());
+  else toFill_.push_back(int(t));
   for (int q = 0; q < 4; ++q) {
     const Bucket* n = find(neighbourKey(key, q));
     nb_[t][q] = n->stamp == stamp_ ? n->slot : -1;
     if (nb_[t][q] >= 0) nb_[std::size_t(nb_[t][q])][q ^ 1] = int(t);
   }
   return int(t);
+}
+
+void ErosionTiles::fill(std::size_t t, ErosionSource& source, const std::uint8_t* held) {
+  const ErosionTileKey& key = keys_[t];
+  std::int64_t* h = &h_[t * area_];
+  if (perSoil_) source.soils(key.ti, key.tj, &soil_[t * area_]);
+  for (std::size_t k = 0; k < area_; ++k)
+    if (held[k]) h[k] = kHeld;
+  std::copy(h, h + area_, &h0_[t * area_]);
+  std::fill(&pending_[t * area_], &pending_[(t + 1) * area_], 0);
+  std::fill(&marks_[t * std::size_t(side_)], &marks_[(t + 1) * std::size_t(side_)], 0);
+  apronMarks_[t].fill(0);
+  inPass_[t] = 0;
+  pass_[t] = Pass{0, kNone, 0, 0};
+}
+
+void ErosionTiles::fillClaimed(ErosionSource& source) {
+  auto one = [&](std::size_t i, std::uint8_t* held) {
+    const std::size_t t = std::size_t(toFill_[i]);
+    if (!source.load(keys_[t].ti, keys_[t].tj, &h_[t * area_], held))
+      throw std::logic_error("erosion: a concurrent source's inDomain() and load() disagree");
+    fill(t, source, held);
+  };
+  if (toFill_.size() < kParallelTiles || serialOnly()) {
+    for (std::size_t i = 0; i < toFill_.size(); ++i) one(i, heldScratch_.data());
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, toFill_.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::array<std::uint8_t, 66 * 66> held;  // the largest tile's (64 + 2)^2 flags
+      for (std::size_t i = r.begin(); i != r.end(); ++i) one(i, held.data());
+    });
+  }
+  toFill_.clear();
 }
 
 // One half-pass of tile t: gather what the neighbour tiles sent to (or marked of) this
@@ -343,6 +372,25 @@ ErosionReport relax(ErosionTiles& tiles, const ErosionSeeds& seeds, ErosionSourc
     to.push_back(s);
   };
   const std::uint64_t row = T == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << T) - 1;
+  if (source.concurrent()) {
+    // The seeds' tiles claimed in the order the loops below would load them (so the same
+    // slots), their heights read in parallel; the loops then find them loaded.
+    tiles.toFill_.clear();
+    auto claim = [&](const ErosionTileKey& key) {
+      ErosionTiles::Bucket* b = tiles.find(key);
+      if (b->stamp != tiles.stamp_) tiles.claim(b, key, source, false);
+    };
+    for (const ErosionTileKey& key : seeds.tiles) claim(key);
+    ErosionTileKey last{std::numeric_limits<std::int64_t>::min(), 0};
+    for (const ErosionNode& n : seeds.nodes) {
+      static constexpr int di[5] = {0, 1, -1, 0, 0}, dj[5] = {0, 0, 0, 1, -1};
+      for (int q = 0; q < 5; ++q) {
+        const ErosionTileKey key{floorDiv(n.i + di[q], T), floorDiv(n.j + dj[q], T)};
+        if (!(key == last)) last = key, claim(key);
+      }
+    }
+    tiles.fillClaimed(source);
+  }
   for (const ErosionTileKey& key : seeds.tiles) {
     const int s = tiles.load(key, source);
     if (s < 0) continue;
@@ -446,9 +494,14 @@ class DenseSource final : public ErosionSource {
   DenseSource(const Window& w, const std::vector<std::int64_t>& units, const std::vector<double>& h0,
               const std::vector<std::uint8_t>& frozen, double unit, int tile)
       : w_(w), units_(units), h0_(h0), frozen_(frozen), unit_(unit), tile_(tile) {}
-  bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) override {
+  bool concurrent() const override { return true; }  // reads only; each call writes its own tile
+  bool inDomain(std::int64_t ti, std::int64_t tj) const override {
     const std::int64_t T = tile_;
-    if (ti < 0 || tj < 0 || ti * T >= w_.nx || tj * T >= w_.ny) return false;
+    return !(ti < 0 || tj < 0 || ti * T >= w_.nx || tj * T >= w_.ny);
+  }
+  bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) override {
+    if (!inDomain(ti, tj)) return false;
+    const std::int64_t T = tile_;
     const int S = tile_ + 2;
     for (int y = 0; y < S; ++y)
       for (int x = 0; x < S; ++x) {
@@ -485,14 +538,21 @@ ErosionReport erode(const Window& w, std::vector<std::int64_t>& units, const std
     for (std::int64_t ti = 0; ti * T < w.nx; ++ti) s.seeds.tiles.push_back({ti, tj});
   DenseSource source(w, units, h0, frozen, unit, T);
   const ErosionReport rep = relax(s.tiles, s.seeds, source, unit, opt);
-  for (std::size_t t = 0; t < s.tiles.size(); ++t) {
-    const ErosionTileKey& key = s.tiles.key(t);
-    for (int y = 0; y < T; ++y)
-      for (int x = 0; x < T; ++x) {
-        const std::int64_t li = key.ti * T + x, lj = key.tj * T + y;
-        if (li < w.nx && lj < w.ny) units[w.index(int(li), int(lj))] += s.tiles.change(t, x, y);
-      }
-  }
+  // Tiles hold disjoint nodes: written back in parallel.
+  auto back = [&](std::size_t t0, std::size_t t1) {
+    for (std::size_t t = t0; t < t1; ++t) {
+      const ErosionTileKey& key = s.tiles.key(t);
+      for (int y = 0; y < T; ++y)
+        for (int x = 0; x < T; ++x) {
+          const std::int64_t li = key.ti * T + x, lj = key.tj * T + y;
+          if (li < w.nx && lj < w.ny) units[w.index(int(li), int(lj))] += s.tiles.change(t, x, y);
+        }
+    }
+  };
+  if (s.tiles.size() < kParallelTiles || serialOnly()) back(0, s.tiles.size());
+  else
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.tiles.size(), 8),
+                      [&](const tbb::blocked_range<std::size_t>& r) { back(r.begin(), r.end()); });
   return rep;
 }
 

@@ -76,6 +76,15 @@ class ErosionSource {
   virtual void soils(std::int64_t ti, std::int64_t tj, std::uint8_t* soil) {
     (void)ti, (void)tj, (void)soil;
   }
+  // A source whose load() and soils() may run for several tiles at once (each call writes
+  // only its own arrays) says so, and answers inDomain() as load() would return: relax then
+  // claims the seeds' tiles in order and fills them in parallel, with the same slots and
+  // numbers as one after another.
+  virtual bool concurrent() const { return false; }
+  virtual bool inDomain(std::int64_t ti, std::int64_t tj) const {
+    (void)ti, (void)tj;
+    return true;
+  }
 
  protected:
   ~ErosionSource() = default;
@@ -119,6 +128,11 @@ class ErosionTiles {
   }
   void begin(int tile);
   int load(const ErosionTileKey& key, ErosionSource& source);  // slot, or -1 outside the domain
+  // load() in parts: claim the key's bucket and a slot (its heights read now, or later by
+  // fillClaimed), and fill a slot whose heights the source has written (held: its flags).
+  int claim(Bucket* b, const ErosionTileKey& key, ErosionSource& source, bool now);
+  void fill(std::size_t t, ErosionSource& source, const std::uint8_t* held);
+  void fillClaimed(ErosionSource& source);  // the slots claimed for later, in parallel
   Bucket* find(const ErosionTileKey& key);                      // its bucket, or the empty one to fill
   void grow();
   void sweep(std::size_t t, int colour, bool send, const Limits& lim);
@@ -133,6 +147,7 @@ class ErosionTiles {
   // to the node and not yet gathered [units]; on the apron, sent to the neighbour tile's node.
   std::vector<std::int64_t> h_, h0_, pending_;
   std::vector<std::uint8_t> heldScratch_;  // a loading tile's held flags
+  std::vector<int> toFill_;                // slots claimed and not yet filled
   // Soil maps: each node's soil index (with the apron) and each soil's limits.
   bool perSoil_ = false;
   std::vector<std::uint8_t> soil_;

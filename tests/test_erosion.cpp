@@ -76,9 +76,14 @@ Field rut(int n, double d) {
 struct FieldSource final : scm::kernels::ErosionSource {
   const Field& f;
   int tile;
-  FieldSource(const Field& field, int t) : f(field), tile(t) {}
+  bool parallel = false;  // let relax fill the seeds' tiles in parallel
+  FieldSource(const Field& field, int t, bool concurrentLoads = false) : f(field), tile(t), parallel(concurrentLoads) {}
+  bool concurrent() const override { return parallel; }
+  bool inDomain(std::int64_t ti, std::int64_t tj) const override {
+    return !(ti < 0 || tj < 0 || ti * tile >= f.w.nx || tj * tile >= f.w.ny);
+  }
   bool load(std::int64_t ti, std::int64_t tj, std::int64_t* h, std::uint8_t* held) override {
-    if (ti < 0 || tj < 0 || ti * tile >= f.w.nx || tj * tile >= f.w.ny) return false;
+    if (!inDomain(ti, tj)) return false;
     const int S = tile + 2;
     for (int y = 0; y < S; ++y)
       for (int x = 0; x < S; ++x) {
@@ -178,6 +183,44 @@ TEST(Erosion, OneAndTwoThreadsGiveTheSameTerrain) {
     return f.units;
   };
   EXPECT_EQ(run(1), run(2));
+}
+
+TEST(Erosion, TilesFilledInParallelGiveTheSameSlotsAndTerrain) {
+  // A source that may be read for several tiles at once lets relax claim the seeds' tiles in
+  // order and fill them in parallel: the same slots, heights and report as one by one, on 2
+  // threads, from whole-tile seeds and from node seeds (some outside the domain).
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  auto run = [](bool parallel, bool nodes) {
+    Field f = rut(200, 0.005);
+    ErosionOptions o = options(f.w.d, 30, 25);
+    o.tile = 8;
+    scm::kernels::ErosionTiles tiles;
+    scm::kernels::ErosionSeeds seeds;
+    if (nodes) {
+      for (int j = -1; j <= 200; j += 3)
+        for (int i = -1; i <= 200; i += 5) seeds.nodes.push_back({i, j});
+    } else {
+      for (std::int64_t tj = 25; tj >= -1; --tj)  // out of order, and a row outside
+        for (std::int64_t ti = 0; ti < 25; ++ti) seeds.tiles.push_back({ti, tj});
+    }
+    FieldSource source(f, o.tile, parallel);
+    const auto rep = scm::kernels::relax(tiles, seeds, source, kUnit, o);
+    std::vector<std::int64_t> keys;
+    for (std::size_t t = 0; t < tiles.size(); ++t) keys.push_back(tiles.key(t).ti * 1000 + tiles.key(t).tj);
+    writeBack(tiles, f);
+    return std::make_tuple(keys, f.units, rep.iterations, rep.movedUnits, rep.nodeVisits, tiles.unsettled().size());
+  };
+  for (bool nodes : {false, true}) {
+    const auto serial = run(false, nodes), parallel = run(true, nodes);
+    EXPECT_GE(std::get<0>(serial).size(), 600u) << "enough tiles to fill in parallel";
+    EXPECT_EQ(std::get<0>(serial), std::get<0>(parallel)) << (nodes ? "node seeds" : "tile seeds");
+    EXPECT_EQ(std::get<1>(serial), std::get<1>(parallel));
+    EXPECT_EQ(std::get<2>(serial), std::get<2>(parallel));
+    EXPECT_EQ(std::get<3>(serial), std::get<3>(parallel));
+    EXPECT_EQ(std::get<4>(serial), std::get<4>(parallel));
+    EXPECT_EQ(std::get<5>(serial), std::get<5>(parallel));
+    EXPECT_GT(std::get<3>(serial), 0);
+  }
 }
 
 TEST(Erosion, RedBlackSettlesARutInFewerPassesThanJacobi) {
