@@ -1,6 +1,7 @@
 // kernels::labelPatches: 4-connected footprint patches numbered in scan order, with their
 // area A, contour U and b* = 2A/U (docs/equations.md §3, §4).
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -235,6 +236,62 @@ TEST(Patches, RandomFieldsMatchFloodFillAndSums) {
       EXPECT_NEAR(ps.patches[p].bstar, bstar, 1e-12 * bstar);
     }
     EXPECT_EQ(ps.nodeCount(), std::size_t(begin));
+  }
+}
+
+// A window of tens of thousands of nodes is labelled in stripes of rows (in parallel on 2
+// threads) joined along their borders: the same labels as the flood fill, and each patch's
+// sums exactly as summed in scan order, on 1 and on 2 threads. Near the percolation
+// threshold (thousands of patches, merging late across many stripe borders) and well above
+// it (a few patches: their nodes are also sorted stripe by stripe).
+TEST(Patches, LargeWindowsLabelledInStripesMatchFloodFillOnAnyThreadCount) {
+  for (const double fill : {0.6, 0.9}) {
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double d = 0.005;
+    FootprintField f = makeField(301, 233, d);  // ~27 rows per stripe: 9 stripes
+    for (std::size_t k = 0; k < f.win.size(); ++k)
+      if (u(rng) < fill) {
+        f.area[k] = d * d * (0.05 + 0.95 * u(rng));
+        f.contour[k] = u(rng) < 0.5 ? d * u(rng) : 0.0;
+      }
+    const std::vector<std::int32_t> ref = floodLabels(f);
+    std::int32_t np = 0;
+    for (std::int32_t l : ref) np = std::max(np, l + 1);
+    if (fill < 0.7) {
+      EXPECT_GT(np, 256) << "many patches";
+    } else {
+      EXPECT_LE(np, 256) << "a few patches";
+    }
+    std::vector<double> A(std::size_t(np), 0.0), U(std::size_t(np), 0.0);
+    for (std::size_t k = 0; k < f.win.size(); ++k)
+      if (ref[k] >= 0) A[std::size_t(ref[k])] += f.area[k], U[std::size_t(ref[k])] += f.contour[k];
+    std::size_t largest = 0;
+    for (int threads : {1, 2}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      std::fill(f.label.begin(), f.label.end(), 1234);
+      PatchSet ps;
+      ASSERT_EQ(labelPatches(f, ps), std::size_t(np)) << threads << " threads, fill " << fill;
+      ASSERT_EQ(f.label, ref) << threads << " threads, fill " << fill;
+      std::uint32_t begin = 0;
+      std::size_t misplaced = 0, unsorted = 0, offSums = 0;
+      ASSERT_EQ(ps.order.size(), std::size_t(std::count_if(ref.begin(), ref.end(), [](std::int32_t l) { return l >= 0; })));
+      for (std::size_t p = 0; p < std::size_t(np); ++p) {
+        ASSERT_EQ(ps.patches[p].begin, begin);
+        begin = ps.patches[p].end;
+        offSums += ps.patches[p].area != A[p] || ps.patches[p].contour != U[p];
+        largest = std::max<std::size_t>(largest, ps.patches[p].end - ps.patches[p].begin);
+        for (std::uint32_t q = ps.patches[p].begin; q < ps.patches[p].end; ++q) {
+          misplaced += f.label[ps.order[q]] != std::int32_t(p);
+          unsorted += q > ps.patches[p].begin && !(ps.order[q - 1] < ps.order[q]);
+        }
+      }
+      EXPECT_EQ(offSums, 0u) << threads << " threads, fill " << fill;
+      EXPECT_EQ(misplaced, 0u) << threads << " threads, fill " << fill;
+      EXPECT_EQ(unsorted, 0u) << threads << " threads, fill " << fill;
+      EXPECT_EQ(ps.nodeCount(), std::size_t(begin));
+    }
+    EXPECT_GT(largest, std::size_t(301 * 233 / 4)) << "a patch spanning many stripes";
   }
 }
 
