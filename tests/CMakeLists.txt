@@ -67,7 +67,7 @@ if(SCM_HAVE_MUJOCO)
 endif()
 
 # The traverse scenes in full: label `long` (left out of scripts/test.sh; run them with
-# `ctest --test-dir build -L long`). About 2 and 15 minutes on 2 cores.
+# `ctest --test-dir build -L long`). About 1 and 10 minutes on 2 cores.
 foreach(scene rover-traverse-100m rover-traverse-1km)
   add_test(NAME long.${scene}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/traverse_long.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
