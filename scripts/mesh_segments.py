@@ -52,9 +52,14 @@ def main():
     a = ap.parse_args()
     if any(n < 3 for n in a.segments):
         sys.exit("mesh_segments.py: --segments: every count must be at least 3")
-    os.makedirs(a.out, exist_ok=True)
     name, _, sec = a.scene.partition(":")
     seconds = float(sec) if sec else None
+    path = os.path.join(throughput.ROOT, "datasets", "scenes", name + ".json")
+    if not os.path.isfile(path):
+        sys.exit(f"mesh_segments.py: --scene: datasets/scenes/{name}.json: no such scene")
+    if not any(b.get("mesh", {}).get("type") == "wheel" for b in json.load(open(path)).get("bodies", [])):
+        sys.exit(f"mesh_segments.py: datasets/scenes/{name}.json: no body with a generated wheel mesh")
+    os.makedirs(a.out, exist_ok=True)
     runs = {}
     with tempfile.TemporaryDirectory() as tmp:
         scenes = {n: scene_with_segments(name, seconds, tmp, n) for n in a.segments}

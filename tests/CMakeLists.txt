@@ -42,6 +42,9 @@ add_test(NAME cli.soil_map_contract
 add_test(NAME cli.throughput_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/throughput_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli.mesh_segments_contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_segments_contract.sh $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli.extremes
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/extremes.py $<TARGET_FILE:scm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR})
