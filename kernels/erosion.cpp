@@ -1,10 +1,10 @@
 #include "kernels/erosion.hpp"
 
+#include "kernels/parallel.hpp"
+
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <bit>
@@ -21,6 +21,17 @@ constexpr std::size_t kParallelTiles = 32;  // a half-pass over fewer tiles runs
 
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// Each seed node and its four neighbours, in seed order: use(i, j, key of its tile of side T).
+template <class Use>
+void forSeedNodes(const ErosionSeeds& seeds, int T, Use&& use) {
+  static constexpr int di[5] = {0, 1, -1, 0, 0}, dj[5] = {0, 0, 0, 1, -1};
+  for (const ErosionNode& n : seeds.nodes)
+    for (int q = 0; q < 5; ++q) {
+      const std::int64_t i = n.i + di[q], j = n.j + dj[q];
+      use(i, j, ErosionTileKey{floorDiv(i, T), floorDiv(j, T)});
+    }
+}
+
 std::size_t hashKey(const ErosionTileKey& k) {
   std::uint64_t h = std::uint64_t(k.ti) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(k.tj) * 0xC2B2AE3D27D4EB4Full;
   h ^= h >> 31;
@@ -33,10 +44,6 @@ ErosionTileKey neighbourKey(const ErosionTileKey& k, int q) {  // q: +x, -x, +y,
   return {k.ti + di[q], k.tj + dj[q]};
 }
 
-bool serialOnly() {
-  return tbb::this_task_arena::max_concurrency() < 2 ||
-         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) < 2;
-}
 
 }  // namespace
 
@@ -382,13 +389,9 @@ ErosionReport relax(ErosionTiles& tiles, const ErosionSeeds& seeds, ErosionSourc
     };
     for (const ErosionTileKey& key : seeds.tiles) claim(key);
     ErosionTileKey last{std::numeric_limits<std::int64_t>::min(), 0};
-    for (const ErosionNode& n : seeds.nodes) {
-      static constexpr int di[5] = {0, 1, -1, 0, 0}, dj[5] = {0, 0, 0, 1, -1};
-      for (int q = 0; q < 5; ++q) {
-        const ErosionTileKey key{floorDiv(n.i + di[q], T), floorDiv(n.j + dj[q], T)};
-        if (!(key == last)) last = key, claim(key);
-      }
-    }
+    forSeedNodes(seeds, T, [&](std::int64_t, std::int64_t, const ErosionTileKey& key) {
+      if (!(key == last)) last = key, claim(key);
+    });
     tiles.fillClaimed(source);
   }
   for (const ErosionTileKey& key : seeds.tiles) {
@@ -400,20 +403,15 @@ ErosionReport relax(ErosionTiles& tiles, const ErosionSeeds& seeds, ErosionSourc
   }
   ErosionTileKey lastKey{std::numeric_limits<std::int64_t>::min(), 0};
   int lastSlot = -1;  // seeds come in runs within one tile
-  for (const ErosionNode& n : seeds.nodes) {
-    static constexpr int di[5] = {0, 1, -1, 0, 0}, dj[5] = {0, 0, 0, 1, -1};
-    for (int q = 0; q < 5; ++q) {
-      const std::int64_t i = n.i + di[q], j = n.j + dj[q];
-      const ErosionTileKey key{floorDiv(i, T), floorDiv(j, T)};
-      if (!(key == lastKey)) lastKey = key, lastSlot = tiles.load(key, source);
-      const int s = lastSlot;
-      if (s < 0) continue;
-      const int x = int(i - key.ti * T), y = int(j - key.tj * T) + 1;
-      tiles.marks_[std::size_t(s) * S + std::size_t(y)] |= std::uint64_t(1) << x;
-      tiles.marks_[std::size_t(s) * S] |= std::uint64_t(1) << (y - 1);
-      add(set, s);
-    }
-  }
+  forSeedNodes(seeds, T, [&](std::int64_t i, std::int64_t j, const ErosionTileKey& key) {
+    if (!(key == lastKey)) lastKey = key, lastSlot = tiles.load(key, source);
+    const int s = lastSlot;
+    if (s < 0) return;
+    const int x = int(i - key.ti * T), y = int(j - key.tj * T) + 1;
+    tiles.marks_[std::size_t(s) * S + std::size_t(y)] |= std::uint64_t(1) << x;
+    tiles.marks_[std::size_t(s) * S] |= std::uint64_t(1) << (y - 1);
+    add(set, s);
+  });
   auto halfPass = [&](int colour, bool send) {
     if (set.size() < kParallelTiles || serialOnly()) {
       for (int s : set) tiles.sweep(std::size_t(s), colour, send, lim);

@@ -1,9 +1,9 @@
 #include "kernels/patches.hpp"
 
+#include "kernels/parallel.hpp"
+
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,10 +27,6 @@ void unite(std::vector<std::int32_t>& parent, std::int32_t a, std::int32_t b) {
   else parent[std::size_t(a)] = b;
 }
 
-bool serialOnly() {
-  return tbb::this_task_arena::max_concurrency() < 2 ||
-         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) < 2;
-}
 
 }  // namespace
 
