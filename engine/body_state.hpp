@@ -4,6 +4,7 @@
 // stage (stage_kinematics.cpp), the first stage of every step, derives from them and the
 // body model: the clusters' boxes in the world, the body's bounds and its rays' frame.
 #include <Eigen/Geometry>
+#include <cmath>
 #include <vector>
 
 #include "engine/body_model.hpp"
@@ -40,14 +41,20 @@ class BodyState {
   // [m]: the only place where it can press soil. zcut(xlo, ylo, xhi, yhi) gives the height
   // the soil can reach over a box [m]; each cluster's turned box is cut at the height over
   // its own footprint, so a wheel's window is the part of the rim below it. False when no
-  // part reaches below.
+  // part reaches below. zcut must not decrease as the box grows (the highest over a box).
   template <class ZCut>
   bool boundsBelow(ZCut&& zcut, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const {
     lo = Eigen::Vector2d::Constant(1e300);
     hi = Eigen::Vector2d::Constant(-1e300);
+    // The cut over the whole body bounds every cluster's: a cluster whose box starts above it
+    // (by more than a rounding of the cut) is above its own cut too and needs no cut of its
+    // own. A wheel's upper half, a DEM base's cut at a fraction of the cost.
+    const double zAll = zcut(lo_.x(), lo_.y(), hi_.x(), hi_.y());
+    const double skipAbove = zAll + 1e-9 * (1.0 + std::abs(zAll));
     bool any = false;
     for (std::size_t c = 0; c < boxes_.size(); ++c) {
       const BodyModel::Box& b = boxes_[c];
+      if (b.lo.z() >= skipAbove) continue;
       const double z = zcut(b.lo.x(), b.lo.y(), b.hi.x(), b.hi.y());
       if (!(b.lo.z() < z)) continue;
       any = true;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -22,6 +23,8 @@
 #include "engine/model.hpp"
 #include "engine/step.hpp"
 #include "engine/world.hpp"
+#include "engine/base_surface.hpp"
+#include "io/dem.hpp"
 
 namespace scm {
 namespace {
@@ -216,6 +219,58 @@ TEST(Footprint, SameBitsOnOneAndTwoThreads) {
         << name;
     EXPECT_GT(one.area, 0.0);
   }
+}
+
+// A footprint window is cut cluster by cluster at the soil's highest over each cluster's box
+// (BodyState::boundsBelow); clusters whose box starts above the cut over the whole body are
+// skipped without a cut of their own. Over a rolling base, at random poses and offset
+// bounds, that must give exactly the bounds of cutting every cluster, with fewer cuts.
+TEST(Footprint, WindowCutSkipsOnlyClustersAboveTheWholeBodysCut) {
+  io::RollingDemOptions o;
+  o.cell = 1.0;
+  o.nx = o.ny = 41;
+  o.x0 = o.y0 = -20.0;
+  o.amplitude = 0.25;
+  o.wavelength = 8.0;  // steeper than the traverse scenes' base: cuts differ more across a wheel
+  o.seed = 5;
+  const BaseSurface base = BaseSurface::dem(io::makeRollingDem(o));
+  const double r = 0.1425;
+  const BodyModel wheel("wheel", makeWheel(r, 0.12, 360, 1), 0.5, 0.01);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t skipping = 0, every = 0, reaching = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    BodyState s;
+    Pose p;
+    const double x = -15.0 + 30.0 * u(rng), y = -15.0 + 30.0 * u(rng);
+    p.position = Eigen::Vector3d(x, y, base.height(x, y) + r - 0.06 * u(rng) + 0.02);
+    p.orientation = Eigen::AngleAxisd(6.3 * u(rng), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(0.2 * (u(rng) - 0.5), Eigen::Vector3d::UnitX()) *
+                    Eigen::AngleAxisd(6.3 * u(rng), Eigen::Vector3d::UnitY());
+    s.setPose(p);
+    kinematics(wheel, s);
+    const double offset = 0.03 * u(rng);
+    auto cut = [&](double xlo, double ylo, double xhi, double yhi) {
+      ++skipping;
+      return base.maxOver(xlo, ylo, xhi, yhi) + offset;
+    };
+    // The whole body's cut made useless (+inf bounds every cluster's: nothing is skipped).
+    auto cutEach = [&](double xlo, double ylo, double xhi, double yhi) {
+      ++every;
+      if (xlo == s.worldLower().x() && ylo == s.worldLower().y() && xhi == s.worldUpper().x() && yhi == s.worldUpper().y())
+        return std::numeric_limits<double>::infinity();
+      return base.maxOver(xlo, ylo, xhi, yhi) + offset;
+    };
+    Eigen::Vector2d lo, hi, loEach, hiEach;
+    const bool any = s.boundsBelow(cut, lo, hi), anyEach = s.boundsBelow(cutEach, loEach, hiEach);
+    ASSERT_EQ(any, anyEach) << "trial " << trial;
+    if (!any) continue;
+    ++reaching;
+    EXPECT_EQ(lo, loEach) << "trial " << trial;
+    EXPECT_EQ(hi, hiEach) << "trial " << trial;
+  }
+  EXPECT_GT(reaching, 150u);  // most poses reach below the soil
+  EXPECT_LT(skipping, every * 3 / 4) << skipping << " " << every;
 }
 
 }  // namespace
