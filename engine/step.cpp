@@ -81,7 +81,10 @@ void step(const Model& m, World& w, double dt) {
   // count, so the numbers are the same on any number of threads.
   beginErosionStep(m, w);
   const std::int32_t bound = w.terrain.maxOffsetBound();
-  independentBodies(m, w, bound, w.bodyWindows, w.independent);
+  {
+    const StageClock clock(w.timing.pose);  // where each posed body meets the soil
+    independentBodies(m, w, bound, w.bodyWindows, w.independent);
+  }
   w.parallelSet.clear();
   for (std::size_t b = 0; b < nb; ++b)
     if (w.independent[b]) w.parallelSet.push_back(b);

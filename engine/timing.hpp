@@ -8,7 +8,7 @@
 namespace scm {
 
 struct StageTimes {
-  double pose = 0.0;          // the driver posing the bodies and the kinematics stage [s]
+  double pose = 0.0;          // the driver posing the bodies, the kinematics stage, the bodies' windows [s]
   double footprint = 0.0;     // heights gathered, rays, sub-cell areas [s]
   double contact = 0.0;       // patches, b*, centrality, pressure and forces [s]
   double displacement = 0.0;  // soil lowered to the bodies [s]
