@@ -44,7 +44,6 @@ ErosionTileKey neighbourKey(const ErosionTileKey& k, int q) {  // q: +x, -x, +y,
   return {k.ti + di[q], k.tj + dj[q]};
 }
 
-
 }  // namespace
 
 void ErosionTiles::begin(int tile) {

@@ -27,14 +27,13 @@ void unite(std::vector<std::int32_t>& parent, std::int32_t a, std::int32_t b) {
   else parent[std::size_t(a)] = b;
 }
 
-
-}  // namespace
-
 // Rows per stripe: about this many nodes (a task smaller than that costs more than it saves).
 constexpr std::size_t kStripeNodes = 8192;
 // Up to this many patches the nodes are sorted by patch stripe by stripe (a count per stripe
 // and patch); more (a speckled footprint) in one pass.
 constexpr std::size_t kStripedPatches = 256;
+
+}  // namespace
 
 std::size_t labelPatches(FootprintField& f, PatchSet& ps) {
   const Window& w = f.win;
