@@ -39,19 +39,28 @@ void commitTimed(const Model& m, World& w, std::size_t b) {
 
 }  // namespace
 
-void independentBodies(const Model& m, const World& w, std::int32_t offsetBound, std::vector<kernels::Window>& win,
-                       std::vector<std::uint8_t>& independent) {
+void independentBodies(const Model& m, World& w, std::int32_t offsetBound, std::vector<kernels::Window>& win,
+                       std::vector<std::uint8_t>& independent, tbb::affinity_partitioner* affinity) {
   const std::size_t nb = w.bodies.size();
   independent.assign(nb, 1);
   win.resize(nb);
-  // Each window is the body's own (its pose and the bound): found in parallel, ~5 us each
-  // over a DEM base.
-  if (nb > 1)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t b = r.begin(); b != r.end(); ++b) win[b] = footprintWindow(m, w, b, offsetBound);
-    });
-  else
-    for (std::size_t b = 0; b < nb; ++b) win[b] = footprintWindow(m, w, b, offsetBound);
+  // Each body's bounds follow its pose, then its window (the pose and the bound): in
+  // parallel, ~0.6 + 1.8 us a wheel of the rover over a DEM base, on the thread that then runs
+  // the body's stages (the bodies' affinity), which reads both. The bounds found on one
+  // thread for all bodies cost the rover 3.5 us a step on 1 thread and 9 us on 2.
+  auto pose = [&](std::size_t b) {
+    kinematics(m.bodies[b], w.bodies[b]);
+    win[b] = footprintWindow(m, w, b, offsetBound);
+  };
+  if (nb > 1) {
+    auto each = [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t b = r.begin(); b != r.end(); ++b) pose(b);
+    };
+    if (affinity) tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), each, *affinity);
+    else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), each);
+  } else {
+    for (std::size_t b = 0; b < nb; ++b) pose(b);
+  }
   for (std::size_t a = 0; a < nb; ++a) {
     const kernels::Window& ra = win[a];
     if (ra.size() == 0) continue;
@@ -70,10 +79,6 @@ void step(const Model& m, World& w, double dt) {
   std::fill(w.ruts.removedStep.begin(), w.ruts.removedStep.end(), 0);
   const std::size_t nb = w.bodies.size();
   for (BodyScratch& s : w.scratch) s.timing = StageTimes{};
-  {
-    const StageClock clock(w.timing.pose);
-    kinematics(m, w);
-  }
 
   // Bodies that share no soil: planned in parallel against the terrain as the step found it
   // (one offset bound for all of them, so their windows do not depend on the order), then
@@ -82,8 +87,8 @@ void step(const Model& m, World& w, double dt) {
   beginErosionStep(m, w);
   const std::int32_t bound = w.terrain.maxOffsetBound();
   {
-    const StageClock clock(w.timing.pose);  // where each posed body meets the soil
-    independentBodies(m, w, bound, w.bodyWindows, w.independent);
+    const StageClock clock(w.timing.pose);  // the posed bodies' bounds, and where they meet the soil
+    independentBodies(m, w, bound, w.bodyWindows, w.independent, &w.bodyAffinity.p);
   }
   w.parallelSet.clear();
   for (std::size_t b = 0; b < nb; ++b)

@@ -36,12 +36,14 @@ void beginErosionStep(const Model& m, World& w);
 void holdAndSeed(const Model& m, World& w, std::size_t body);
 void erodeSoil(const Model& m, World& w);
 
-// Which bodies share no soil with any other this step: a body reads and writes only its
-// footprint window (the deposit's border is inside its ring), so bodies whose windows
-// (offsetBound as for footprintWindow; into `windows`) are disjoint from every other's are
-// independent: 1 per body in `independent`. From the poses and the bound only, never the thread count.
-void independentBodies(const Model& m, const World& w, std::int32_t offsetBound, std::vector<kernels::Window>& windows,
-                       std::vector<std::uint8_t>& independent);
+// The kinematics stage for every body, then which bodies share no soil with any other this
+// step: a body reads and writes only its footprint window (the deposit's border is inside its
+// ring), so bodies whose windows (offsetBound as for footprintWindow; into `windows`) are
+// disjoint from every other's are independent: 1 per body in `independent`. From the poses
+// and the bound only, never the thread count. Bodies in parallel (with `affinity`, the
+// partitioner their stages run with).
+void independentBodies(const Model& m, World& w, std::int32_t offsetBound, std::vector<kernels::Window>& windows,
+                       std::vector<std::uint8_t>& independent, tbb::affinity_partitioner* affinity = nullptr);
 
 // Runs the stages (kinematics first) for every body and advances w.time by dt [s]. Bodies are
 // posed by the caller (a prescribed motion, a rig, the API) before the call.
