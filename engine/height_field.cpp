@@ -135,6 +135,12 @@ void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) 
   impl_->set(i, j, units);
 }
 
+std::int32_t HeightField::addOffset(std::int64_t i, std::int64_t j, std::int64_t delta) {
+  const std::int32_t units = impl_->add(i, j, std::int32_t(delta));
+  maxUnits_ = std::max(maxUnits_, units);
+  return units;
+}
+
 void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const {
   using Tree = PlaneTree<std::int32_t>;
   // Not registered with the tree (IsSafe = false): this call's own, and the tree is not

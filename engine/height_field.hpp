@@ -22,6 +22,9 @@ class HeightField {
   // threads at once; setOffset() from one thread, with no reader running.
   std::int32_t offset(std::int64_t i, std::int64_t j) const;
   void setOffset(std::int64_t i, std::int64_t j, std::int32_t units);
+  // Adds to the stored offset [units] (as setOffset(offset() + delta), through the leaf
+  // written last, without a descent from the root); returns the new offset.
+  std::int32_t addOffset(std::int64_t i, std::int64_t j, std::int64_t delta);
 
   // Reads a row-major window of offsets [units] starting at (i0, j0): units[lj * nx + li].
   // Safe from several threads at once (each call reads through its own accessor).

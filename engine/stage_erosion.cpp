@@ -369,7 +369,7 @@ void erodeSoil(const Model& m, World& w) {
       e.netUnits += c.units;
       if (m.options.deformation.trackRuts) w.ruts.added(c.i, c.j, c.units);
       // The change added to the stored offset: exact whatever the base's rounding.
-      w.terrain.setOffset(c.i, c.j, std::int32_t(std::int64_t(w.terrain.offset(c.i, c.j)) + c.units));
+      w.terrain.addOffset(c.i, c.j, c.units);
     }
     rep.iterations = std::max(rep.iterations, r.iterations);
     rep.converged = rep.converged && r.converged;
