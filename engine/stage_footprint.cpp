@@ -56,7 +56,7 @@ void detectFootprintIn(const Model& m, World& w, std::size_t b, const kernels::W
       nodeRays();
       // The contour traced through the mesh; the sampled lattice where it cannot be.
       const kernels::TraceReport trace = m.options.subcell.traced
-                                             ? kernels::tracedAreas(body.caster(), frame, body.surface(), s.field, s.trace)
+                                             ? kernels::tracedAreas(body.caster(), frame, body.surface(), s.field, s.trace, m.options.subcell.sagitta)
                                              : kernels::TraceReport{};
       ++s.footprintSteps;
       if (!trace.ok) {

@@ -453,6 +453,10 @@ ModelOptions readOptions(const JsonNode& o) {
   opt.subcell.traced = o.boolean("subcell_traced", opt.subcell.traced);
   opt.subcell.samples = o.integer("subcell_samples", opt.subcell.samples, 1, 16);
   opt.subcell.bisections = o.integer("subcell_bisections", opt.subcell.bisections, 0, 30);
+  opt.subcell.sagitta = o.positive("subcell_sagitta", opt.subcell.sagitta);
+  if (!(opt.subcell.sagitta >= 1e-6 && opt.subcell.sagitta <= 0.1))
+    throwInput(o.file, o.field("subcell_sagitta"), formatValue(opt.subcell.sagitta),
+               "must be in [1e-6, 0.1] (the traced contour's largest departure from the soil's curve, in grid spacings)");
   opt.centrality = o.choice("centrality", {"paper", "uniform"}, "paper") == "paper" ? kernels::Centrality::Paper
                                                                                   : kernels::Centrality::Uniform;
   opt.contact.direction = o.choice("pressure_direction", {"normal", "vertical"}, "normal") == "normal"

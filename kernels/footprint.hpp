@@ -54,6 +54,10 @@ struct RayFrame {
 
 struct SubcellOptions {
   bool traced = true;   // follow the contour through the mesh (exact); false: the sampled lattice only
+  // traced, on soil twisted within a cell (its bilinear not a plane): where the body's plane
+  // meets it is a curve, followed by points added until it departs from its chords by less
+  // than sagitta d. 1e-4: a cell's area to about 1e-4 of it.
+  double sagitta = 1e-4;
   int samples = 4;      // lattice: sub-cells per dual-cell side, (samples+1)^2 corner rays
   int bisections = 10;  // lattice: rays per boundary crossing on a sub-cell edge
 };
@@ -116,7 +120,8 @@ struct TraceScratch {
   struct Impl;
   std::unique_ptr<Impl> impl;
 };
+// sagitta: SubcellOptions::sagitta [fraction of d].
 TraceReport tracedAreas(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f,
-                        TraceScratch& scratch);
+                        TraceScratch& scratch, double sagitta = SubcellOptions{}.sagitta);
 
 }  // namespace scm::kernels

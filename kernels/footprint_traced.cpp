@@ -113,12 +113,14 @@ namespace {
 
 class Tracer {
  public:
-  Tracer(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f, TraceScratch::Impl& s)
+  Tracer(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f, TraceScratch::Impl& s,
+         double sagitta)
       : rc_(rc), frame_(frame), mesh_(mesh), f_(f), w_(f.win), s_(s), R_(frame.rotation.R) {
     d_ = w_.d;
     invD_ = 1.0 / d_;
     invD2_ = invD_ * invD_;
     tol_ = 1e-7 * d_;
+    sagitta_ = sagitta * d_;
     maxSteps_ = 64 + 16 * std::int64_t(w_.size());
   }
 
@@ -133,6 +135,7 @@ class Tracer {
   TraceScratch::Impl& s_;
   Eigen::Matrix3d R_;
   double d_, tol_;
+  double sagitta_;  // the zero curve's largest departure from its chords [m]
   double invD_, invD2_;  // 1 / d, 1 / d^2: the hot paths multiply (cells are still found by dividing, exactly)
   std::int64_t steps_ = 0, maxSteps_;
   TraceReport report_;
@@ -418,13 +421,15 @@ Fail Tracer::stepZ(State& st, const State& start, bool& closed) {
 
 // On twisted soil (bilinear with h00 + h11 != h10 + h01) the zero line inside a piece is a
 // hyperbola, not the chord: add its points where it crosses the chord's perpendicular
-// bisector (a quadratic along that line) until the sagitta is below 1e-4 d.
+// bisector (a quadratic along that line) until the sagitta is below sagitta_ (1e-4 d by
+// default).
 void Tracer::refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, int depth) {
   const std::size_t n00 = w_.index(ci, cj);
   const double twist = f_.h[n00] - f_.h[n00 + 1] - f_.h[n00 + std::size_t(w_.nx)] + f_.h[n00 + std::size_t(w_.nx) + 1];
   const V2 chord = b - a;
-  // The bilinear's departure from a plane along the chord is twist dx dy / (4 d^2) at most.
-  if (depth >= 3 || !(std::abs(twist * chord.x() * chord.y()) > 4e-6 * d_ * d_ * d_)) return;
+  // The bilinear's departure from a plane along the chord is twist dx dy / (4 d^2) at most:
+  // below sagitta_ / 100 (1e-6 d by default), nothing to add.
+  if (depth >= 3 || !(std::abs(twist * chord.x() * chord.y()) > 4e-2 * sagitta_ * d_ * d_)) return;
   const double len = chord.norm(), invLen = 1.0 / len;
   const V2 M = 0.5 * (a + b), nrm(-chord.y() * invLen, chord.x() * invLen);
   // f(s) = f(M) + f1 s + f2 s^2 along M + s nrm.
@@ -445,11 +450,11 @@ void Tracer::refine(const Posed& T, int ci, int cj, const V2& a, const V2& b, in
     sRoot = std::abs(r1) < std::abs(r2) ? r1 : r2;
   }
   // A sagitta below 1e-4 d changes the cell's area by ~1e-4 of it: enough.
-  if (!(std::abs(sRoot) < 0.5 * len) || std::abs(sRoot) < 1e-4 * d_) return;
+  if (!(std::abs(sRoot) < 0.5 * len) || std::abs(sRoot) < sagitta_) return;
   const V2 C = M + sRoot * nrm;
   // Each half's sagitta is about a quarter of this one (the curve's curvature hardly changes
-  // across a chord): below 3e-4 d here, the halves need no further point.
-  const bool deeper = std::abs(sRoot) >= 3e-4 * d_;
+  // across a chord): below 3 sagitta_ here, the halves need no further point.
+  const bool deeper = std::abs(sRoot) >= 3.0 * sagitta_;
   if (deeper) refine(T, ci, cj, a, C, depth + 1);
   append(C, T.id);
   if (deeper) refine(T, ci, cj, C, b, depth + 1);
@@ -860,8 +865,8 @@ TraceReport Tracer::run() {
 }  // namespace
 
 TraceReport tracedAreas(const RayCaster& rc, const RayFrame& frame, const SurfaceMesh& mesh, FootprintField& f,
-                        TraceScratch& scratch) {
-  Tracer tracer(rc, frame, mesh, f, *scratch.impl);
+                        TraceScratch& scratch, double sagitta) {
+  Tracer tracer(rc, frame, mesh, f, *scratch.impl, sagitta);
   return tracer.run();
 }
 

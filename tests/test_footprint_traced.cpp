@@ -184,39 +184,71 @@ TEST(FootprintTraced, WheelAgreesWithSamplingOnFlatAndRoughSoil) {
 // edge (linear only along a grid axis). A horizontal plate at height z0 over the saddle
 // h = c x y (bilinear in every cell, so the model's soil is exactly it) covers {x y > z0 / c}
 // within its square, whose area is an integral over x of a closed-form length.
-TEST(FootprintTraced, PlateOverASaddleCoversTheExactHyperbolicArea) {
-  const double d = 0.01, c = 2.0, z0 = 0.002, L = 0.1, k = z0 / c;
+struct Saddle {
+  static constexpr double d = 0.01, c = 2.0, z0 = 0.002, L = 0.1;
   Model m = flatGrid(d);
   World w;
-  addBody(m, w, BodyModel("plate", makePlate(2 * L, 2 * L, 0.02, 0.0125), 0.5, 0.005));
-  for (std::int64_t j = 0; j < m.grid.ny; ++j)
-    for (std::int64_t i = 0; i < m.grid.nx; ++i)
-      if (std::abs(m.grid.x(i)) < 0.2 && std::abs(m.grid.y(j)) < 0.2)
-        w.terrain.setOffset(i, j, HeightField::toUnits(c * m.grid.x(i) * m.grid.y(j)));
-  const double centres[3][2] = {{0.0013, 0.0007}, {-0.0041, 0.0029}, {0.0077, -0.0052}};
-  for (const auto& ctr : centres) {
+  Saddle() {
+    addBody(m, w, BodyModel("plate", makePlate(2 * L, 2 * L, 0.02, 0.0125), 0.5, 0.005));
+    for (std::int64_t j = 0; j < m.grid.ny; ++j)
+      for (std::int64_t i = 0; i < m.grid.nx; ++i)
+        if (std::abs(m.grid.x(i)) < 0.2 && std::abs(m.grid.y(j)) < 0.2)
+          w.terrain.setOffset(i, j, HeightField::toUnits(c * m.grid.x(i) * m.grid.y(j)));
+  }
+  // The plate's bottom face at z0, centred at (x, y); the area it covers [m^2]: for each x the
+  // part of [y0, y1] with x y > z0 / c (Simpson, kinks resolved finely).
+  double place(double x, double y) {
     Pose p;
-    p.position = {ctr[0], ctr[1], z0};  // the plate's bottom face at z0
+    p.position = {x, y, z0};
     w.bodies[0].setPose(p);
-    const Traced t = trace(m, w);
-    ASSERT_TRUE(t.report.ok) << "failure " << t.report.failure;
-    // Exact: for each x the part of [y0, y1] with x y > k (Simpson, kinks resolved finely).
-    const double x0 = ctr[0] - L, x1 = ctr[0] + L, y0 = ctr[1] - L, y1 = ctr[1] + L;
-    auto length = [&](double x) {
-      if (x > 0) return std::max(0.0, y1 - std::max(y0, k / x));
-      if (x < 0) return std::max(0.0, std::min(y1, k / x) - y0);
+    const double k = z0 / c, x0 = x - L, x1 = x + L, y0 = y - L, y1 = y + L;
+    auto length = [&](double u) {
+      if (u > 0) return std::max(0.0, y1 - std::max(y0, k / u));
+      if (u < 0) return std::max(0.0, std::min(y1, k / u) - y0);
       return 0.0;
     };
     const int N = 400000;
     double exact = length(x0) + length(x1);
     for (int q = 1; q < N; ++q) exact += (q % 2 ? 4.0 : 2.0) * length(x0 + (x1 - x0) * q / N);
-    exact *= (x1 - x0) / (3.0 * N);
+    return exact * (x1 - x0) / (3.0 * N);
+  }
+};
+
+TEST(FootprintTraced, PlateOverASaddleCoversTheExactHyperbolicArea) {
+  Saddle sd;
+  const double centres[3][2] = {{0.0013, 0.0007}, {-0.0041, 0.0029}, {0.0077, -0.0052}};
+  for (const auto& ctr : centres) {
+    const double exact = sd.place(ctr[0], ctr[1]);
+    const Traced t = trace(sd.m, sd.w);
+    ASSERT_TRUE(t.report.ok) << "failure " << t.report.failure;
     std::printf("plate over a saddle at (%.4f, %.4f): traced %.9g m^2, exact %.9g m^2 (%+.2g)\n", ctr[0], ctr[1], t.area,
                 exact, t.area / exact - 1);
     // The bound: chords of the (convex) hyperbola stay within 1e-4 d of it (the refinement's
     // sagitta), so they miss at most (2/3) 1e-4 d over its ~0.4 m: 2.7e-7 m^2, 2e-5 of the area.
     // Interpolating f linearly along triangle edges instead gave +6e-5 to +1.6e-4.
     EXPECT_NEAR(t.area / exact, 1.0, 2e-5);
+  }
+}
+
+// subcell_sagitta: a coarser refinement of the same hyperbola keeps the area within its own
+// bound, (2/3) sagitta d over the curve's ~0.4 m, with fewer contour points.
+TEST(FootprintTraced, CoarserSagittaStaysWithinItsBoundWithFewerPoints) {
+  Saddle sd;
+  const double exact = sd.place(0.0013, 0.0007);
+  int lastPoints = 0;
+  for (double sagitta : {1e-4, 1e-3, 1e-2}) {
+    kernels::FootprintField& f = sd.w.scratch[0].field;
+    detectFootprint(sd.m, sd.w, 0);
+    const kernels::TraceReport r = kernels::tracedAreas(sd.m.bodies[0].caster(), sd.w.bodies[0].rayFrame(),
+                                                        sd.m.bodies[0].surface(), f, sd.w.scratch[0].trace, sagitta);
+    ASSERT_TRUE(r.ok) << "failure " << r.failure;
+    double area = 0.0;
+    for (double a : f.area) area += a;
+    const double bound = (2.0 / 3.0) * sagitta * Saddle::d * 0.4 / exact;
+    std::printf("sagitta %g d: %d points, area %+.2g (bound %.2g)\n", sagitta, r.points, area / exact - 1, bound);
+    EXPECT_NEAR(area / exact, 1.0, bound) << "sagitta " << sagitta;
+    if (lastPoints > 0) EXPECT_LT(r.points, lastPoints) << "sagitta " << sagitta;
+    lastPoints = r.points;
   }
 }
 

@@ -176,6 +176,7 @@ def build():
             (PRESS, "options.erosion_max_iterations", [-1, 1e12]), (PRESS, "options.erosion_tolerance", [0, -1]),
             (PRESS, "options.erosion_margin", [-0.1]), (PRESS, "options.erosion_tile", [3, 0, 1000]),
             (PRESS, "options.deposition_exponent", [2, 0, 9]), (PRESS, "options.subcell_samples", [0, 100]),
+            (PRESS, "options.subcell_sagitta", [0, -1e-3, 1e-7, 0.5]),
             (PRESS, "bodies.0.mu", [-0.5]), (PRESS, "bodies.0.v_eps", [0, -1]),
             (RIG, "rig.mass", [0, -10]), (RIG, "rig.radius", [0, -0.1]), (RIG, "rig.speed", [0, -0.1]),
             (RIG, "rig.slip", [1.0, -1.5, 7]), (RIG, "rig.zeta", [-1]), (RIG, "rig.ramp_time", [0, -1]),
