@@ -37,6 +37,9 @@ BodyModel::BodyModel(std::string name, TriangleMesh mesh, double mu, double vEps
   caster_ = buildCaster(mesh_);
   surface_ = kernels::SurfaceMesh(mesh_.vertices, mesh_.triangles);
   const Eigen::Vector3d lo = mesh_.lower(), extent = (mesh_.upper() - lo).cwiseMax(1e-300);
+  boundCentre_ = 0.5 * (lo + mesh_.upper());
+  for (const Eigen::Vector3d& v : mesh_.vertices) boundRadius_ = std::max(boundRadius_, (v - boundCentre_).norm());
+  boundRadius_ = boundRadius_ * (1.0 + 1e-12) + 1e-12;  // rounding of the turn and the sum
   const std::size_t nt = mesh_.triangles.size();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(nt);
   for (std::size_t t = 0; t < nt; ++t) {

@@ -38,6 +38,10 @@ class BodyModel {
   // A box per spatially compact cluster of triangles (Morton order of their centroids): cheap
   // bounds that stay tight as the body turns (the kinematics stage turns them).
   const std::vector<Box>& clusterBoxes() const { return clusterBoxes_; }
+  // A sphere in the body frame that holds every vertex (centre [m], radius [m]): bounds that
+  // need no turning, for a first look at which bodies may meet.
+  const Eigen::Vector3d& boundCentre() const { return boundCentre_; }
+  double boundRadius() const { return boundRadius_; }
   const std::vector<Eigen::Vector3d>& vertexNormals() const { return vertexNormals_; }  // body frame
   // Cluster c's triangles: clusterTriangles()[clusterBegin()[c] .. clusterBegin()[c + 1]).
   const std::vector<std::uint32_t>& clusterTriangles() const { return clusterTriangles_; }
@@ -61,6 +65,8 @@ class BodyModel {
   TriangleMesh mesh_;
   kernels::SurfaceMesh surface_;
   std::vector<Box> clusterBoxes_;
+  Eigen::Vector3d boundCentre_ = Eigen::Vector3d::Zero();
+  double boundRadius_ = 0.0;
   std::vector<Eigen::Vector3d> vertexNormals_;
   std::vector<std::uint32_t> clusterTriangles_, clusterBegin_;
   std::vector<Eigen::Vector3d> faceNormals_;

@@ -32,6 +32,14 @@ void bodyStages(const Model& m, World& w, std::size_t b, const kernels::Window& 
   }
 }
 
+// A body independentBodies left for later: its bounds and window, from its own task.
+void poseLater(const Model& m, World& w, std::size_t b, std::int32_t bound) {
+  if (!w.windowLater[b]) return;
+  const StageClock clock(w.scratch[b].timing.pose);
+  kinematics(m.bodies[b], w.bodies[b]);
+  w.bodyWindows[b] = footprintWindow(m, w, b, bound);
+}
+
 void commitTimed(const Model& m, World& w, std::size_t b) {
   const StageClock clock(w.scratch[b].timing.displacement);
   commitDisplacement(m, w, b);
@@ -39,38 +47,62 @@ void commitTimed(const Model& m, World& w, std::size_t b) {
 
 }  // namespace
 
+namespace {
+
+bool meet(const kernels::Window& a, const kernels::Window& b) {
+  return a.size() > 0 && b.size() > 0 && a.i0 < b.i0 + b.nx && b.i0 < a.i0 + a.nx && a.j0 < b.j0 + b.ny &&
+         b.j0 < a.j0 + a.ny;
+}
+
+}  // namespace
+
 void independentBodies(const Model& m, World& w, std::int32_t offsetBound, std::vector<kernels::Window>& win,
-                       std::vector<std::uint8_t>& independent, tbb::affinity_partitioner* affinity) {
+                       std::vector<std::uint8_t>& independent, std::vector<std::uint8_t>* later,
+                       tbb::affinity_partitioner* affinity) {
   const std::size_t nb = w.bodies.size();
   independent.assign(nb, 1);
   win.resize(nb);
-  // Each body's bounds follow its pose, then its window (the pose and the bound): in
-  // parallel, ~0.6 + 1.8 us a wheel of the rover over a DEM base, on the thread that then runs
-  // the body's stages (the bodies' affinity), which reads both. The bounds found on one
-  // thread for all bodies cost the rover 3.5 us a step on 1 thread and 9 us on 2.
+  if (later) {
+    // First each body's bounding sphere, with no turning and no cut: its window holds the
+    // footprint window, so a body whose sphere window meets no other's is independent, and
+    // its bounds and window can wait for its own task.
+    std::vector<kernels::Window>& reach = w.bodyReach;
+    reach.resize(nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const Pose& p = w.bodies[b].pose();
+      const Eigen::Vector3d c = p.position + p.orientation * m.bodies[b].boundCentre();
+      const double r = m.bodies[b].boundRadius();
+      reach[b] = windowFor(m.grid, c.x() - r, c.y() - r, c.x() + r, c.y() + r, 1);
+    }
+    later->assign(nb, 1);
+    for (std::size_t a = 0; a < nb; ++a)
+      for (std::size_t b = a + 1; b < nb; ++b)
+        if (meet(reach[a], reach[b])) (*later)[a] = (*later)[b] = 0;
+  }
+  auto now = [&](std::size_t b) { return !later || !(*later)[b]; };
+  // The other bodies' bounds follow their poses, then their windows (the pose and the
+  // bound): in parallel, ~0.6 + 1.8 us a wheel of the rover over a DEM base, on the thread
+  // that then runs the body's stages (the bodies' affinity), which reads both.
   auto pose = [&](std::size_t b) {
+    if (!now(b)) return;
     kinematics(m.bodies[b], w.bodies[b]);
     win[b] = footprintWindow(m, w, b, offsetBound);
   };
-  if (nb > 1) {
+  std::size_t count = 0;
+  for (std::size_t b = 0; b < nb; ++b) count += now(b) ? 1 : 0;
+  if (count > 1) {
     auto each = [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t b = r.begin(); b != r.end(); ++b) pose(b);
     };
     if (affinity) tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), each, *affinity);
     else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1), each);
-  } else {
+  } else if (count == 1) {
     for (std::size_t b = 0; b < nb; ++b) pose(b);
   }
-  for (std::size_t a = 0; a < nb; ++a) {
-    const kernels::Window& ra = win[a];
-    if (ra.size() == 0) continue;
-    for (std::size_t b = a + 1; b < nb; ++b) {
-      const kernels::Window& rb = win[b];
-      if (rb.size() == 0) continue;
-      if (ra.i0 < rb.i0 + rb.nx && rb.i0 < ra.i0 + ra.nx && ra.j0 < rb.j0 + rb.ny && rb.j0 < ra.j0 + ra.ny)
-        independent[a] = independent[b] = 0;
-    }
-  }
+  // Exact windows where the spheres' meet (a pair with one body left for later cannot meet).
+  for (std::size_t a = 0; a < nb; ++a)
+    for (std::size_t b = a + 1; b < nb; ++b)
+      if (now(a) && now(b) && meet(win[a], win[b])) independent[a] = independent[b] = 0;
 }
 
 void step(const Model& m, World& w, double dt) {
@@ -88,7 +120,7 @@ void step(const Model& m, World& w, double dt) {
   const std::int32_t bound = w.terrain.maxOffsetBound();
   {
     const StageClock clock(w.timing.pose);  // the posed bodies' bounds, and where they meet the soil
-    independentBodies(m, w, bound, w.bodyWindows, w.independent, &w.bodyAffinity.p);
+    independentBodies(m, w, bound, w.bodyWindows, w.independent, &w.windowLater, &w.bodyAffinity.p);
   }
   w.parallelSet.clear();
   for (std::size_t b = 0; b < nb; ++b)
@@ -99,12 +131,16 @@ void step(const Model& m, World& w, double dt) {
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t k = r.begin(); k != r.end(); ++k) {
                           const std::size_t b = w.parallelSet[k];
+                          poseLater(m, w, b, bound);
                           bodyStages(m, w, b, w.bodyWindows[b]);
                         }
                       },
                       w.bodyAffinity.p);
   } else {
-    for (std::size_t b : w.parallelSet) bodyStages(m, w, b, w.bodyWindows[b]);
+    for (std::size_t b : w.parallelSet) {
+      poseLater(m, w, b, bound);
+      bodyStages(m, w, b, w.bodyWindows[b]);
+    }
   }
   for (std::size_t b : w.parallelSet) commitTimed(m, w, b);
   const double parallelWall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -123,6 +159,7 @@ void step(const Model& m, World& w, double dt) {
   const double parTotal = par.total();
   const double scale = w.parallelSet.size() > 1 && parTotal > 0 ? parallelWall / parTotal : 1.0;
   StageTimes& t = w.timing;
+  t.pose += ser.pose + scale * par.pose;
   t.footprint += ser.footprint + scale * par.footprint;
   t.contact += ser.contact + scale * par.contact;
   t.displacement += ser.displacement + scale * par.displacement;

@@ -41,9 +41,12 @@ void erodeSoil(const Model& m, World& w);
 // ring), so bodies whose windows (offsetBound as for footprintWindow; into `windows`) are
 // disjoint from every other's are independent: 1 per body in `independent`. From the poses
 // and the bound only, never the thread count. Bodies in parallel (with `affinity`, the
-// partitioner their stages run with).
+// partitioner their stages run with). With `later`: a body whose bounding sphere's window
+// (w.bodyReach) meets no other body's is independent at once, and its kinematics and window
+// are left to the caller (1 in `later`); the flags are the same either way.
 void independentBodies(const Model& m, World& w, std::int32_t offsetBound, std::vector<kernels::Window>& windows,
-                       std::vector<std::uint8_t>& independent, tbb::affinity_partitioner* affinity = nullptr);
+                       std::vector<std::uint8_t>& independent, std::vector<std::uint8_t>* later = nullptr,
+                       tbb::affinity_partitioner* affinity = nullptr);
 
 // Runs the stages (kinematics first) for every body and advances w.time by dt [s]. Bodies are
 // posed by the caller (a prescribed motion, a rig, the API) before the call.

@@ -204,6 +204,11 @@ struct World {
   std::vector<std::uint8_t> independent;  // per body: shares no soil with another this step
   std::vector<std::size_t> parallelSet;   // those bodies, in body order
   std::vector<kernels::Window> bodyWindows;  // per body: its footprint window as the step found it
+  // Per body: the window of its bounding sphere (holds its footprint window), and 1 when its
+  // kinematics and footprint window are left to its own parallel task (no other body's sphere
+  // window meets its own).
+  std::vector<kernels::Window> bodyReach;
+  std::vector<std::uint8_t> windowLater;
   // Which thread ran which body (or erosion group) last step: the next step gives it the same
   // one, so a body's buffers stay in that core's cache instead of moving between cores.
   struct Affinity {  // a partitioner that a moved or copied World starts afresh

@@ -273,6 +273,64 @@ TEST(Footprint, WindowCutSkipsOnlyClustersAboveTheWholeBodysCut) {
   EXPECT_LT(skipping, every * 3 / 4) << skipping << " " << every;
 }
 
+// Which bodies are independent, found first from their bounding spheres' windows (a body
+// whose sphere window meets no other's waits for its own task for its bounds and window):
+// the same flags as from every body's exact window, and the windows found later the same.
+// Six wheels at random poses round a random point of a rolling base, close enough that
+// some meet and some do not.
+TEST(Footprint, SphereWindowsGiveTheSameIndependence) {
+  io::RollingDemOptions o;
+  o.cell = 1.0;
+  o.nx = o.ny = 41;
+  o.x0 = o.y0 = -20.0;
+  o.amplitude = 0.25;
+  o.wavelength = 8.0;
+  o.seed = 5;
+  Model m;
+  m.base = BaseSurface::dem(io::makeRollingDem(o));
+  m.grid.spacing = 0.01;
+  m.grid.x0 = m.grid.y0 = -18.0;
+  m.grid.nx = m.grid.ny = 3601;
+  World w;
+  const double r = 0.1425;
+  for (int b = 0; b < 6; ++b) addBody(m, w, BodyModel("wheel", makeWheel(r, 0.12, 360, 1), 0.5, 0.01));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t later = 0, exact = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double cx = -15.0 + 30.0 * u(rng), cy = -15.0 + 30.0 * u(rng), spread = 0.3 + 1.2 * u(rng);
+    for (std::size_t b = 0; b < 6; ++b) {
+      Pose p;
+      const double x = cx + spread * (u(rng) - 0.5), y = cy + spread * (u(rng) - 0.5);
+      p.position = Eigen::Vector3d(x, y, m.base.height(x, y) + r - 0.06 * u(rng) + 0.02);
+      p.orientation = Eigen::AngleAxisd(6.3 * u(rng), Eigen::Vector3d::UnitZ()) *
+                      Eigen::AngleAxisd(0.2 * (u(rng) - 0.5), Eigen::Vector3d::UnitX()) *
+                      Eigen::AngleAxisd(6.3 * u(rng), Eigen::Vector3d::UnitY());
+      w.bodies[b].setPose(p);
+    }
+    const std::int32_t bound = HeightField::toUnits(0.03 * u(rng));
+    std::vector<kernels::Window> all, first;
+    std::vector<std::uint8_t> independentAll, independentFirst, wait;
+    independentBodies(m, w, bound, all, independentAll);
+    independentBodies(m, w, bound, first, independentFirst, &wait);
+    ASSERT_EQ(independentAll, independentFirst) << "trial " << trial;
+    for (std::size_t b = 0; b < 6; ++b) {
+      if (!wait[b]) {
+        ++exact;
+        continue;
+      }
+      ++later;
+      EXPECT_TRUE(independentFirst[b]) << "trial " << trial << " body " << b;
+      kinematics(m.bodies[b], w.bodies[b]);
+      const kernels::Window win = footprintWindow(m, w, b, bound);
+      EXPECT_TRUE(win.i0 == all[b].i0 && win.j0 == all[b].j0 && win.nx == all[b].nx && win.ny == all[b].ny)
+          << "trial " << trial << " body " << b;
+    }
+  }
+  EXPECT_GT(later, 100u);  // both ways taken often
+  EXPECT_GT(exact, 100u);
+}
+
 }  // namespace
 // A probe centred exactly on a node, at a spacing where its rim and bottom-face vertices
 // fall on grid nodes and sub-cell samples: every such ray passes through a mesh edge or
