@@ -26,6 +26,9 @@ with this one's and prints the before/after table from the same minutes.
 
   python3 scripts/throughput.py --against-options '{"deposition_room_cap": false}' --repeat 5 --out out/cap
 
+A null value leaves the option out of 'before' (its default, or a binary older than the option):
+--against OLD_SCM --against-options '{"subcell_sagitta": null}'.
+
 A scene is NAME or NAME:SECONDS (the run shortened to that simulated time, its steady
 window from 60 % of it); names are files in datasets/scenes/.
 """
@@ -62,7 +65,12 @@ def scene_copy(name, seconds, folder, options=None, tag=""):
     out["vdb"] = False
     out["png"] = False
     if options:
-        s.setdefault("options", {}).update(options)
+        opts = s.setdefault("options", {})
+        for k, v in options.items():
+            if v is None:
+                opts.pop(k, None)  # null: the option left out (its default; a binary older than it)
+            else:
+                opts[k] = v
     dst = os.path.join(folder, f"{name}-{seconds}{tag}.json")
     json.dump(s, open(dst, "w"))
     return dst

@@ -247,7 +247,9 @@ TEST(FootprintTraced, CoarserSagittaStaysWithinItsBoundWithFewerPoints) {
     const double bound = (2.0 / 3.0) * sagitta * Saddle::d * 0.4 / exact;
     std::printf("sagitta %g d: %d points, area %+.2g (bound %.2g)\n", sagitta, r.points, area / exact - 1, bound);
     EXPECT_NEAR(area / exact, 1.0, bound) << "sagitta " << sagitta;
-    if (lastPoints > 0) EXPECT_LT(r.points, lastPoints) << "sagitta " << sagitta;
+    if (lastPoints > 0) {
+      EXPECT_LT(r.points, lastPoints) << "sagitta " << sagitta;
+    }
     lastPoints = r.points;
   }
 }
