@@ -141,6 +141,25 @@ std::int32_t HeightField::addOffset(std::int64_t i, std::int64_t j, std::int64_t
   return units;
 }
 
+static_assert(kLeafI == HeightField::kPatch && kLeafJ == HeightField::kPatch);
+
+bool HeightField::Writer::add(std::int64_t i, std::int64_t j, std::int64_t delta) {
+  using Leaf = PlaneTree<std::int32_t>::LeafNodeType;
+  const std::int64_t oi = i & ~(kLeafI - 1), oj = j & ~(kLeafJ - 1);
+  if (!leaf_ || oi != leafI_ || oj != leafJ_) {
+    // A descent that only reads the tree's nodes: writers change values, never its shape.
+    Leaf* leaf = field_.impl_->grid->tree().probeLeaf(voxel(oi, oj));
+    if (!leaf) return false;
+    leaf_ = leaf, leafI_ = oi, leafJ_ = oj;
+  }
+  auto* leaf = static_cast<Leaf*>(leaf_);
+  const openvdb::Index n = openvdb::Index(((j - oj) << kLeafIBits) | (i - oi));
+  const std::int32_t units = std::int32_t(std::int64_t(leaf->getValue(n)) + delta);
+  leaf->setValueOn(n, units);
+  max_ = std::max(max_, units);
+  return true;
+}
+
 void HeightField::readWindow(std::int64_t i0, std::int64_t j0, int nx, int ny, std::int64_t* units) const {
   using Tree = PlaneTree<std::int32_t>;
   // Not registered with the tree (IsSafe = false): this call's own, and the tree is not

@@ -2,6 +2,7 @@
 // Touched-node state (docs/equations.md §1): the offset h - h0 of every node a body has touched, as
 // fixed-point integers in an OpenVDB tree, so memory follows the touched area and every
 // transfer of soil is exact. Untouched nodes read as offset 0 (h = h0).
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -35,6 +36,28 @@ class HeightField {
 
   // An upper bound of every offset stored so far [units]: the largest ever set (never below 0).
   std::int32_t maxOffsetBound() const { return maxUnits_; }
+
+  // Nodes are stored in patches of kPatch x kPatch (from i, j multiples of kPatch).
+  static constexpr std::int64_t kPatch = 8;
+
+  // Adds to stored offsets from several threads at once, each writer into patches that
+  // already hold a stored node and that no other writer or reader uses meanwhile, while no
+  // setOffset() or addOffset() runs; add() returns false, storing nothing, for a node of a
+  // patch never written (for addOffset() afterwards). noteStored(maxUnits()) afterwards, on
+  // one thread, keeps maxOffsetBound() an upper bound.
+  class Writer {
+   public:
+    explicit Writer(HeightField& field) : field_(field) {}
+    bool add(std::int64_t i, std::int64_t j, std::int64_t delta);
+    std::int32_t maxUnits() const { return max_; }
+
+   private:
+    HeightField& field_;
+    void* leaf_ = nullptr;  // the patch written last, from node (leafI_, leafJ_)
+    std::int64_t leafI_ = 0, leafJ_ = 0;
+    std::int32_t max_ = 0;
+  };
+  void noteStored(std::int32_t units) { maxUnits_ = std::max(maxUnits_, units); }
 
   std::uint64_t touchedNodes() const;  // nodes holding a stored value
   std::uint64_t memoryBytes() const;   // the tree's own memory

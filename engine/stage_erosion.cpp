@@ -318,6 +318,13 @@ void erodeSoil(const Model& m, World& w) {
   // relaxation over all of them, on any thread count.
   const std::size_t ng = erosionGroups(e, T);
   e.groups.resize(std::max<std::size_t>(ng, 1));
+  // Groups in parallel write back from their own threads when no two can write one patch of
+  // the terrain: tiles whole patches wide (a group's tiles are then whole patches, never a
+  // neighbour of another group's, and no group's read reaches past its tiles' apron into
+  // another's), and no rut ledger written with the offsets. Each node changes in one group
+  // only, so the terrain is the same as from one thread. The main thread writing both
+  // groups' changes took the rover 10.5 us a step on 2 threads, 2.5 on one.
+  const bool ownWriteBack = ng > 1 && T % HeightField::kPatch == 0 && !m.options.deformation.trackRuts;
   auto relaxGroup = [&](std::size_t g, const kernels::ErosionSeeds& sd) {
     ErosionState::Group& G = e.groups[g];
     TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow, G.baseCache);
@@ -335,6 +342,17 @@ void erodeSoil(const Model& m, World& w) {
           const std::int64_t d = tiles.change(t, x, y);
           if (d != 0) G.changes.push_back({key.ti * T + x, key.tj * T + y, d});
         }
+    }
+    G.unstored.clear();
+    G.storedMax = 0;
+    G.netUnits = 0;
+    if (ownWriteBack) {
+      HeightField::Writer writer(w.terrain);
+      for (const ErosionState::Change& c : G.changes) {
+        G.netUnits += c.units;
+        if (!writer.add(c.i, c.j, c.units)) G.unstored.push_back(c);
+      }
+      G.storedMax = writer.maxUnits();
     }
   };
   if (ng <= 1) {
@@ -365,11 +383,18 @@ void erodeSoil(const Model& m, World& w) {
     const kernels::ErosionTiles& tiles = e.groups[g].scratch.tiles;
     const kernels::ErosionReport& r = e.groups[g].report;
     e.carry.insert(e.carry.end(), tiles.unsettled().begin(), tiles.unsettled().end());
-    for (const ErosionState::Change& c : e.groups[g].changes) {
-      e.netUnits += c.units;
-      if (m.options.deformation.trackRuts) w.ruts.added(c.i, c.j, c.units);
-      // The change added to the stored offset: exact whatever the base's rounding.
-      w.terrain.addOffset(c.i, c.j, c.units);
+    const ErosionState::Group& G = e.groups[g];
+    if (ownWriteBack) {
+      e.netUnits += G.netUnits;
+      for (const ErosionState::Change& c : G.unstored) w.terrain.addOffset(c.i, c.j, c.units);
+      w.terrain.noteStored(G.storedMax);
+    } else {
+      for (const ErosionState::Change& c : G.changes) {
+        e.netUnits += c.units;
+        if (m.options.deformation.trackRuts) w.ruts.added(c.i, c.j, c.units);
+        // The change added to the stored offset: exact whatever the base's rounding.
+        w.terrain.addOffset(c.i, c.j, c.units);
+      }
     }
     rep.iterations = std::max(rep.iterations, r.iterations);
     rep.converged = rep.converged && r.converged;

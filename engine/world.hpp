@@ -128,6 +128,12 @@ struct ErosionState {
     BaseTileCache baseCache;           // base heights [units] of the tiles it loaded lately
     kernels::ErosionReport report;     // what its relaxation did this step
     std::vector<Change> changes;       // the nodes it changed this step, in tile order
+    // Written back from its own thread (erodeSoil): the changes whose patch of the terrain held
+    // no stored node yet (left to the write-back on one thread), the largest offset stored
+    // [units] and the units its changes add up to.
+    std::vector<Change> unstored;
+    std::int32_t storedMax = 0;
+    std::int64_t netUnits = 0;
   };
   std::vector<Group> groups;
   struct TileRect {

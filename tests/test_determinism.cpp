@@ -107,3 +107,39 @@ TEST(Determinism, BodiesFarApartStepAsIfAlone) {
   EXPECT_EQ(nodesBoth, nodes0 + nodes1);
   EXPECT_GT(nodes0, 0);
 }
+
+TEST(Determinism, ErosionGroupsWritingBackFromTheirOwnThreadsGiveTheSameTerrain) {
+  // Two wheels far apart relax as two erosion groups; on 2 threads each group writes its
+  // changes back from its own thread, except with a rut ledger (written with the offsets, on
+  // one thread). The terrain and every force must be the same either way.
+  auto run = [](bool ruts) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    scm::Model m = scm::testing::drySandTerrain(0.005, 401, 401, -1.0, -1.0);
+    m.options.deformation.trackRuts = ruts;
+    scm::World w;
+    std::vector<scm::Trajectory> paths;
+    for (int k : {0, 1}) {
+      scm::addBody(m, w, scm::BodyModel("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
+      scm::Pose p;
+      p.position = {-0.4 + 0.8 * k, 0.1 * k, 0.15};
+      w.bodies.back().setPose(p);
+      w.bodies.back().setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0 + k, 0)});
+      paths.push_back(scm::Trajectory::constant(p, w.bodies.back().twist().linear, w.bodies.back().twist().angular));
+    }
+    const scm::PrescribedResult r = scm::runPrescribed(m, w, paths, 0.02, 20);
+    Trace out;
+    for (const auto& series : r.series)
+      for (const auto& s : series)
+        for (int c = 0; c < 3; ++c) out.values.insert(out.values.end(), {s.wrench.force[c], s.wrench.moment[c]});
+    w.terrain.forEachTouched([&](std::int64_t i, std::int64_t j, std::int32_t u) { out.soil.insert(out.soil.end(), {i, j, u}); });
+    out.soil.push_back(w.terrain.maxOffsetBound());
+    return std::make_pair(out, std::make_pair(w.erosion.groups.size(), w.erodedMovedTotal));
+  };
+  const auto [own, ownErosion] = run(false);
+  const auto [one, oneErosion] = run(true);
+  EXPECT_EQ(ownErosion.first, 2u);      // two groups
+  EXPECT_GT(ownErosion.second, 0.0);    // erosion moved soil
+  EXPECT_EQ(own.values, one.values);
+  EXPECT_EQ(own.soil, one.soil);
+  EXPECT_EQ(ownErosion.second, oneErosion.second);
+}
