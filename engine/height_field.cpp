@@ -5,6 +5,9 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tree/ValueAccessor.h>
 
+#include <atomic>
+#include <type_traits>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -143,19 +146,52 @@ std::int32_t HeightField::addOffset(std::int64_t i, std::int64_t j, std::int64_t
 
 static_assert(kLeafI == HeightField::kPatch && kLeafJ == HeightField::kPatch);
 
-bool HeightField::Writer::add(std::int64_t i, std::int64_t j, std::int64_t delta) {
+void* HeightField::Writer::reach(std::int64_t i, std::int64_t j, std::uint32_t& n) {
   using Leaf = PlaneTree<std::int32_t>::LeafNodeType;
   const std::int64_t oi = i & ~(kLeafI - 1), oj = j & ~(kLeafJ - 1);
   if (!leaf_ || oi != leafI_ || oj != leafJ_) {
     // A descent that only reads the tree's nodes: writers change values, never its shape.
     Leaf* leaf = field_.impl_->grid->tree().probeLeaf(voxel(oi, oj));
-    if (!leaf) return false;
+    if (!leaf) return nullptr;
     leaf_ = leaf, leafI_ = oi, leafJ_ = oj;
   }
-  auto* leaf = static_cast<Leaf*>(leaf_);
-  const openvdb::Index n = openvdb::Index(((j - oj) << kLeafIBits) | (i - oi));
-  const std::int32_t units = std::int32_t(std::int64_t(leaf->getValue(n)) + delta);
-  leaf->setValueOn(n, units);
+  n = std::uint32_t(((j - oj) << kLeafIBits) | (i - oi));
+  return leaf_;
+}
+
+namespace {
+
+// LeafNode::setValueOn with the leaf's one mask word set atomically: two writers may store
+// different nodes of one leaf at once.
+void storeShared(PlaneTree<std::int32_t>::LeafNodeType& leaf, std::uint32_t n, std::int32_t units) {
+  using Mask = PlaneTree<std::int32_t>::LeafNodeType::NodeMaskType;
+  // The mask's one word, by the mask's address (a standard-layout class whose only member it
+  // is): Debian's OpenVDB 10 NodeMask<2>::getWord() casts the word's value, not its address.
+  static_assert(PlaneTree<std::int32_t>::LeafNodeType::SIZE == 64 && sizeof(Mask) == sizeof(std::uint64_t) &&
+                    std::is_standard_layout_v<Mask>,
+                "one 64-bit mask word per leaf");
+  leaf.buffer().setValue(openvdb::Index(n), units);
+  std::uint64_t& word = *reinterpret_cast<std::uint64_t*>(&leaf.getValueMask());
+  std::atomic_ref<std::uint64_t>(word).fetch_or(std::uint64_t(1) << n, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+bool HeightField::Writer::set(std::int64_t i, std::int64_t j, std::int32_t units) {
+  std::uint32_t n;
+  auto* leaf = static_cast<PlaneTree<std::int32_t>::LeafNodeType*>(reach(i, j, n));
+  if (!leaf) return false;
+  storeShared(*leaf, n, units);
+  max_ = std::max(max_, units);
+  return true;
+}
+
+bool HeightField::Writer::add(std::int64_t i, std::int64_t j, std::int64_t delta) {
+  std::uint32_t n;
+  auto* leaf = static_cast<PlaneTree<std::int32_t>::LeafNodeType*>(reach(i, j, n));
+  if (!leaf) return false;
+  const std::int32_t units = std::int32_t(std::int64_t(leaf->getValue(openvdb::Index(n))) + delta);
+  storeShared(*leaf, n, units);
   max_ = std::max(max_, units);
   return true;
 }

@@ -40,18 +40,24 @@ class HeightField {
   // Nodes are stored in patches of kPatch x kPatch (from i, j multiples of kPatch).
   static constexpr std::int64_t kPatch = 8;
 
-  // Adds to stored offsets from several threads at once, each writer into patches that
-  // already hold a stored node and that no other writer or reader uses meanwhile, while no
-  // setOffset() or addOffset() runs; add() returns false, storing nothing, for a node of a
-  // patch never written (for addOffset() afterwards). noteStored(maxUnits()) afterwards, on
-  // one thread, keeps maxOffsetBound() an upper bound.
+  static std::int64_t patchOf(std::int64_t i) { return i >= 0 ? i / kPatch : -((-i + kPatch - 1) / kPatch); }
+
+  // Stores or adds to offsets from several threads at once: each node written by one writer
+  // only and read by no one meanwhile (writers and readWindow() may share a patch: a patch's
+  // flags of stored nodes are set atomically), while no setOffset() or addOffset() runs. Only
+  // into patches that already hold a stored node: set() and add() return false, storing
+  // nothing, for a node of a patch never written (for setOffset() or addOffset() afterwards,
+  // which make the patch). noteStored(maxUnits()) afterwards, on one thread, keeps
+  // maxOffsetBound() an upper bound.
   class Writer {
    public:
     explicit Writer(HeightField& field) : field_(field) {}
+    bool set(std::int64_t i, std::int64_t j, std::int32_t units);
     bool add(std::int64_t i, std::int64_t j, std::int64_t delta);
     std::int32_t maxUnits() const { return max_; }
 
    private:
+    void* reach(std::int64_t i, std::int64_t j, std::uint32_t& n);  // node (i, j)'s leaf, or null
     HeightField& field_;
     void* leaf_ = nullptr;  // the patch written last, from node (leafI_, leafJ_)
     std::int64_t leafI_ = 0, leafJ_ = 0;

@@ -122,8 +122,38 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
   applyPlan(s, opt.deposition && s.depositGiven);
 }
 
-// Writes what planDisplacement decided into the terrain (and the rut ledger), in body order.
-void commitDisplacement(const Model& m, World& w, std::size_t b) {
+// What planDisplacement decided, from the body's own thread while other bodies' stages run:
+// each change whose patch of the terrain already holds stored nodes goes in at once; the rest
+// waits in s.unstored for commitDisplacement. Only when no two bodies' windows share a patch
+// and nothing per node is written with the offsets (step.cpp, commitsFromBodies).
+void commitDisplacementFrom(World& w, std::size_t b) {
+  BodyScratch& s = w.scratch[b];
+  s.unstored.clear();
+  s.storedMax = 0;
+  if (s.removedTotal == 0) return;
+  const kernels::Window& win = s.field.win;
+  HeightField::Writer writer(w.terrain);
+  for (const BodyScratch::NodeChange& ch : s.changes) {
+    const std::int64_t i = win.i0 + win.li(std::size_t(ch.k)), j = win.j0 + win.lj(std::size_t(ch.k));
+    if (!writer.set(i, j, ch.units)) s.unstored.push_back(ch);
+  }
+  s.storedMax = writer.maxUnits();
+}
+
+// Writes what planDisplacement decided into the terrain (and the rut ledger), in body order;
+// after commitDisplacementFrom (fromBody), only what that left.
+void commitDisplacement(const Model& m, World& w, std::size_t b, bool fromBody) {
+  if (fromBody) {
+    const BodyScratch& s = w.scratch[b];
+    if (s.removedTotal == 0) return;
+    const kernels::Window& win = s.field.win;
+    for (const BodyScratch::NodeChange& ch : s.unstored)
+      w.terrain.setOffset(win.i0 + win.li(std::size_t(ch.k)), win.j0 + win.lj(std::size_t(ch.k)), ch.units);
+    w.terrain.noteStored(s.storedMax);
+    w.displacedTotal += w.contacts[b].displacedVolume;
+    w.depositedTotal += w.contacts[b].depositedVolume;
+    return;
+  }
   const BodyScratch& s = w.scratch[b];
   const BodyContact& out = w.contacts[b];
   if (s.removedTotal == 0) return;

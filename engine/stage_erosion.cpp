@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/step.hpp"
+#include "kernels/parallel.hpp"
 
 namespace scm {
 namespace {
@@ -318,13 +319,12 @@ void erodeSoil(const Model& m, World& w) {
   // relaxation over all of them, on any thread count.
   const std::size_t ng = erosionGroups(e, T);
   e.groups.resize(std::max<std::size_t>(ng, 1));
-  // Groups in parallel write back from their own threads when no two can write one patch of
-  // the terrain: tiles whole patches wide (a group's tiles are then whole patches, never a
-  // neighbour of another group's, and no group's read reaches past its tiles' apron into
-  // another's), and no rut ledger written with the offsets. Each node changes in one group
-  // only, so the terrain is the same as from one thread. The main thread writing both
-  // groups' changes took the rover 10.5 us a step on 2 threads, 2.5 on one.
-  const bool ownWriteBack = ng > 1 && T % HeightField::kPatch == 0 && !m.options.deformation.trackRuts;
+  // Groups in parallel write back from their own threads (no rut ledger written with the
+  // offsets): a group changes only its tiles' nodes, which no other group reads (their tiles
+  // are never neighbours, and a read reaches one node past a tile), so the terrain is the same
+  // as from one thread. The main thread writing both groups' changes took the rover 10.5 us
+  // a step on 2 threads, 2.5 on one.
+  const bool ownWriteBack = ng > 1 && !m.options.deformation.trackRuts && !kernels::serialOnly();
   auto relaxGroup = [&](std::size_t g, const kernels::ErosionSeeds& sd) {
     ErosionState::Group& G = e.groups[g];
     TerrainSource source(m, w, e, opt.tile, G.block, G.baseRow, G.baseCache);

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/step.hpp"
+#include "kernels/parallel.hpp"
 #include "engine/terrain.hpp"
 
 namespace scm {
@@ -40,9 +41,19 @@ void poseLater(const Model& m, World& w, std::size_t b, std::int32_t bound) {
   w.bodyWindows[b] = footprintWindow(m, w, b, bound);
 }
 
-void commitTimed(const Model& m, World& w, std::size_t b) {
+void commitTimed(const Model& m, World& w, std::size_t b, bool fromBody = false) {
   const StageClock clock(w.scratch[b].timing.displacement);
-  commitDisplacement(m, w, b);
+  commitDisplacement(m, w, b, fromBody);
+}
+
+// Whether the planned bodies commit from their own threads: each writes only its own
+// window's nodes (disjoint from every other's), and nothing per node is written with the
+// offsets (a rut ledger, compaction memory). The terrain is then the same as from commits in
+// body order, and each body's leaves stay in the cache of the core that read them.
+// On one thread the commit in body order is as cheap (no atomic flags), and the same.
+bool commitsFromBodies(const Model& m, const World& w) {
+  return !m.options.deformation.trackRuts && !m.options.deformation.compactionMemory && w.parallelSet.size() > 1 &&
+         !kernels::serialOnly();
 }
 
 }  // namespace
@@ -125,6 +136,7 @@ void step(const Model& m, World& w, double dt) {
   w.parallelSet.clear();
   for (std::size_t b = 0; b < nb; ++b)
     if (w.independent[b]) w.parallelSet.push_back(b);
+  const bool fromBodies = commitsFromBodies(m, w);
   const auto start = std::chrono::steady_clock::now();
   if (w.parallelSet.size() > 1) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.parallelSet.size(), 1),
@@ -133,6 +145,10 @@ void step(const Model& m, World& w, double dt) {
                           const std::size_t b = w.parallelSet[k];
                           poseLater(m, w, b, bound);
                           bodyStages(m, w, b, w.bodyWindows[b]);
+                          if (fromBodies) {
+                            const StageClock clock(w.scratch[b].timing.displacement);
+                            commitDisplacementFrom(w, b);
+                          }
                         }
                       },
                       w.bodyAffinity.p);
@@ -142,7 +158,7 @@ void step(const Model& m, World& w, double dt) {
       bodyStages(m, w, b, w.bodyWindows[b]);
     }
   }
-  for (std::size_t b : w.parallelSet) commitTimed(m, w, b);
+  for (std::size_t b : w.parallelSet) commitTimed(m, w, b, fromBodies);
   const double parallelWall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // The rest, one after another, each seeing what those before it did.

@@ -27,7 +27,11 @@ void detectFootprint(const Model& m, World& w, std::size_t body);
 void detectFootprintIn(const Model& m, World& w, std::size_t body, const kernels::Window& window);
 void contactForces(const Model& m, World& w, std::size_t body);       // stage_contact.cpp
 void planDisplacement(const Model& m, World& w, std::size_t body);    // stage_displacement.cpp
-void commitDisplacement(const Model& m, World& w, std::size_t body);  // stage_displacement.cpp
+// stage_displacement.cpp. commitDisplacementFrom(body) stores what it can from the body's own
+// thread (bodies whose windows share no patch of the terrain, no rut ledger, no compaction
+// memory); commitDisplacement(body, true) then stores the rest, in body order.
+void commitDisplacementFrom(World& w, std::size_t body);
+void commitDisplacement(const Model& m, World& w, std::size_t body, bool fromBody = false);
 // stage_erosion.cpp. beginErosionStep sizes erosion's per-body state (serial, before the
 // bodies' stages); holdAndSeed(body) records what the body holds and the seeds it gives, from
 // its own scratch after planDisplacement (bodies in parallel); erodeSoil relaxes the slopes,

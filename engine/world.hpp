@@ -95,6 +95,11 @@ struct BodyScratch {
   };
   std::vector<NodeChange> changes;
   std::size_t depositChanges = 0;
+  // A commit from the body's own thread (commitDisplacementFrom): the changes whose patch of
+  // the terrain held no stored node yet, left to commitDisplacement, and the largest offset
+  // it stored [units].
+  std::vector<NodeChange> unstored;
+  std::int32_t storedMax = 0;
   std::int64_t removedTotal = 0;        // units planned to be lowered this step (0: nothing to commit)
   bool depositGiven = false;            // the planned deposit holds all of it
   StageTimes timing;                    // this body's stages this step [s]

@@ -108,11 +108,14 @@ TEST(Determinism, BodiesFarApartStepAsIfAlone) {
   EXPECT_GT(nodes0, 0);
 }
 
-TEST(Determinism, ErosionGroupsWritingBackFromTheirOwnThreadsGiveTheSameTerrain) {
-  // Two wheels far apart relax as two erosion groups; on 2 threads each group writes its
-  // changes back from its own thread, except with a rut ledger (written with the offsets, on
-  // one thread). The terrain and every force must be the same either way.
-  auto run = [](bool ruts) {
+TEST(Determinism, BodiesAndErosionGroupsWritingFromTheirOwnThreadsGiveTheSameTerrain) {
+  // On 2 threads each independent body commits its soil changes from its own thread, and two
+  // wheels far apart relax as two erosion groups, each writing its changes back from its own
+  // thread; with a rut ledger (written with the offsets) both happen on one thread. The
+  // terrain and every force must be the same either way: wheels 0.8 m apart, and 0.35 m
+  // apart along x (their windows a few nodes apart, sharing leaves of the terrain, whose
+  // flags of stored nodes both set at once; one erosion group).
+  auto run = [](bool ruts, double dx) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
     scm::Model m = scm::testing::drySandTerrain(0.005, 401, 401, -1.0, -1.0);
     m.options.deformation.trackRuts = ruts;
@@ -121,12 +124,18 @@ TEST(Determinism, ErosionGroupsWritingBackFromTheirOwnThreadsGiveTheSameTerrain)
     for (int k : {0, 1}) {
       scm::addBody(m, w, scm::BodyModel("wheel", scm::makeGrouserWheel(0.15, 0.1, 360, 20, 12, 0.012, 0.012), 0.5, 0.005));
       scm::Pose p;
-      p.position = {-0.4 + 0.8 * k, 0.1 * k, 0.15};
+      p.position = {-0.39 + dx * k, dx > 0.5 ? 0.1 * k : 0.0, 0.15};
       w.bodies.back().setPose(p);
       w.bodies.back().setTwist({Eigen::Vector3d(0.1, 0, -0.05), Eigen::Vector3d(0, 1.0 + k, 0)});
       paths.push_back(scm::Trajectory::constant(p, w.bodies.back().twist().linear, w.bodies.back().twist().angular));
     }
     const scm::PrescribedResult r = scm::runPrescribed(m, w, paths, 0.02, 20);
+    EXPECT_EQ(w.independent, (std::vector<std::uint8_t>{1, 1}));
+    if (dx < 0.5) {  // the last step's windows: disjoint, the first body's last column in the second's first leaf
+      const scm::kernels::Window &a = w.bodyWindows[0], &b = w.bodyWindows[1];
+      EXPECT_LT(a.i0 + a.nx, b.i0);
+      EXPECT_EQ(scm::HeightField::patchOf(a.i0 + a.nx - 1), scm::HeightField::patchOf(b.i0));
+    }
     Trace out;
     for (const auto& series : r.series)
       for (const auto& s : series)
@@ -135,11 +144,13 @@ TEST(Determinism, ErosionGroupsWritingBackFromTheirOwnThreadsGiveTheSameTerrain)
     out.soil.push_back(w.terrain.maxOffsetBound());
     return std::make_pair(out, std::make_pair(w.erosion.groups.size(), w.erodedMovedTotal));
   };
-  const auto [own, ownErosion] = run(false);
-  const auto [one, oneErosion] = run(true);
-  EXPECT_EQ(ownErosion.first, 2u);      // two groups
-  EXPECT_GT(ownErosion.second, 0.0);    // erosion moved soil
-  EXPECT_EQ(own.values, one.values);
-  EXPECT_EQ(own.soil, one.soil);
-  EXPECT_EQ(ownErosion.second, oneErosion.second);
+  for (double dx : {0.8, 0.35}) {
+    const auto [own, ownErosion] = run(false, dx);
+    const auto [one, oneErosion] = run(true, dx);
+    EXPECT_EQ(ownErosion.first, dx > 0.5 ? 2u : 1u) << dx;  // erosion groups
+    EXPECT_GT(ownErosion.second, 0.0) << dx;                // erosion moved soil
+    EXPECT_EQ(own.values, one.values) << dx;
+    EXPECT_EQ(own.soil, one.soil) << dx;
+    EXPECT_EQ(ownErosion.second, oneErosion.second) << dx;
+  }
 }
