@@ -124,8 +124,9 @@ void planDisplacement(const Model& m, World& w, std::size_t b) {
 
 // What planDisplacement decided, from the body's own thread while other bodies' stages run:
 // each change whose patch of the terrain already holds stored nodes goes in at once; the rest
-// waits in s.unstored for commitDisplacement. Only when no two bodies' windows share a patch
-// and nothing per node is written with the offsets (step.cpp, commitsFromBodies).
+// waits in s.unstored for commitDisplacement. Only for independent bodies (disjoint windows,
+// which may share a patch), with nothing per node written with the offsets (step.cpp,
+// commitsFromBodies).
 void commitDisplacementFrom(World& w, std::size_t b) {
   BodyScratch& s = w.scratch[b];
   s.unstored.clear();

@@ -4,8 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/step.hpp"
-#include "kernels/parallel.hpp"
 #include "engine/terrain.hpp"
+#include "kernels/parallel.hpp"
 
 namespace scm {
 namespace {
@@ -55,10 +55,6 @@ bool commitsFromBodies(const Model& m, const World& w) {
   return !m.options.deformation.trackRuts && !m.options.deformation.compactionMemory && w.parallelSet.size() > 1 &&
          !kernels::serialOnly();
 }
-
-}  // namespace
-
-namespace {
 
 bool meet(const kernels::Window& a, const kernels::Window& b) {
   return a.size() > 0 && b.size() > 0 && a.i0 < b.i0 + b.nx && b.i0 < a.i0 + a.nx && a.j0 < b.j0 + b.ny &&
@@ -110,7 +106,7 @@ void independentBodies(const Model& m, World& w, std::int32_t offsetBound, std::
   } else if (count == 1) {
     for (std::size_t b = 0; b < nb; ++b) pose(b);
   }
-  // Exact windows where the spheres' meet (a pair with one body left for later cannot meet).
+  // Exact windows where the spheres' windows meet (a pair with a body left for later cannot).
   for (std::size_t a = 0; a < nb; ++a)
     for (std::size_t b = a + 1; b < nb; ++b)
       if (now(a) && now(b) && meet(win[a], win[b])) independent[a] = independent[b] = 0;
