@@ -139,7 +139,11 @@ void HeightField::setOffset(std::int64_t i, std::int64_t j, std::int32_t units) 
 }
 
 std::int32_t HeightField::addOffset(std::int64_t i, std::int64_t j, std::int64_t delta) {
-  const std::int32_t units = impl_->add(i, j, std::int32_t(delta));
+  // The sum in 64 bits, then stored in 32 as setOffset(offset() + delta) stored it: a run
+  // whose soil leaves the +-21 m range is stopped by the step's range check, not by overflow.
+  const openvdb::Index n = impl_->touch(i, j);
+  const std::int32_t units = std::int32_t(std::int64_t(impl_->leaf->getValue(n)) + delta);
+  impl_->leaf->setValueOn(n, units);
   maxUnits_ = std::max(maxUnits_, units);
   return units;
 }
