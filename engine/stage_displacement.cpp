@@ -144,40 +144,35 @@ void commitDisplacementFrom(World& w, std::size_t b) {
 // Writes what planDisplacement decided into the terrain (and the rut ledger), in body order;
 // after commitDisplacementFrom (fromBody), only what that left.
 void commitDisplacement(const Model& m, World& w, std::size_t b, bool fromBody) {
-  if (fromBody) {
-    const BodyScratch& s = w.scratch[b];
-    if (s.removedTotal == 0) return;
-    const kernels::Window& win = s.field.win;
-    for (const BodyScratch::NodeChange& ch : s.unstored)
-      w.terrain.setOffset(win.i0 + win.li(std::size_t(ch.k)), win.j0 + win.lj(std::size_t(ch.k)), ch.units);
-    w.terrain.noteStored(s.storedMax);
-    w.displacedTotal += w.contacts[b].displacedVolume;
-    w.depositedTotal += w.contacts[b].depositedVolume;
-    return;
-  }
   const BodyScratch& s = w.scratch[b];
   const BodyContact& out = w.contacts[b];
   if (s.removedTotal == 0) return;
   const kernels::Window& win = s.field.win;
-  const bool ruts = m.options.deformation.trackRuts;
-  const bool remembers = m.options.deformation.compactionMemory;
-  for (std::size_t c = 0; c < s.changes.size(); ++c) {
-    const BodyScratch::NodeChange& ch = s.changes[c];
-    const std::int64_t i = win.i0 + win.li(std::size_t(ch.k)), j = win.j0 + win.lj(std::size_t(ch.k));
-    if (remembers && c >= s.depositChanges && ch.units < w.compaction.level.get(i, j)) {
-      // Pressed below its consolidated level: that is its new one, with the pressure it carried.
-      const std::size_t k = std::size_t(ch.k);
-      const double p = s.field.label[k] >= 0 ? s.pressure[k] : 0.0;
-      w.compaction.level.set(i, j, ch.units);
-      if (p > w.compaction.pressureAt(i, j)) w.compaction.setPressure(i, j, p);
+  if (fromBody) {
+    for (const BodyScratch::NodeChange& ch : s.unstored)
+      w.terrain.setOffset(win.i0 + win.li(std::size_t(ch.k)), win.j0 + win.lj(std::size_t(ch.k)), ch.units);
+    w.terrain.noteStored(s.storedMax);
+  } else {
+    const bool ruts = m.options.deformation.trackRuts;
+    const bool remembers = m.options.deformation.compactionMemory;
+    for (std::size_t c = 0; c < s.changes.size(); ++c) {
+      const BodyScratch::NodeChange& ch = s.changes[c];
+      const std::int64_t i = win.i0 + win.li(std::size_t(ch.k)), j = win.j0 + win.lj(std::size_t(ch.k));
+      if (remembers && c >= s.depositChanges && ch.units < w.compaction.level.get(i, j)) {
+        // Pressed below its consolidated level: that is its new one, with the pressure it carried.
+        const std::size_t k = std::size_t(ch.k);
+        const double p = s.field.label[k] >= 0 ? s.pressure[k] : 0.0;
+        w.compaction.level.set(i, j, ch.units);
+        if (p > w.compaction.pressureAt(i, j)) w.compaction.setPressure(i, j, p);
+      }
+      if (ruts) {
+        if (c < s.depositChanges)
+          w.ruts.added(i, j, ch.amount);
+        else
+          w.ruts.lowered(b, i, j, ch.amount);
+      }
+      w.terrain.setOffset(i, j, ch.units);
     }
-    if (ruts) {
-      if (c < s.depositChanges)
-        w.ruts.added(i, j, ch.amount);
-      else
-        w.ruts.lowered(b, i, j, ch.amount);
-    }
-    w.terrain.setOffset(i, j, ch.units);
   }
   w.displacedTotal += out.displacedVolume;
   w.depositedTotal += out.depositedVolume;

@@ -225,15 +225,21 @@ TEST(Footprint, SameBitsOnOneAndTwoThreads) {
 // (BodyState::boundsBelow); clusters whose box starts above the cut over the whole body are
 // skipped without a cut of their own. Over a rolling base, at random poses and offset
 // bounds, that must give exactly the bounds of cutting every cluster, with fewer cuts.
-TEST(Footprint, WindowCutSkipsOnlyClustersAboveTheWholeBodysCut) {
+// A 40 m rolling base, steeper than the traverse scenes' (wavelength 8 m): cuts differ more
+// across a wheel.
+BaseSurface steepRollingBase() {
   io::RollingDemOptions o;
   o.cell = 1.0;
   o.nx = o.ny = 41;
   o.x0 = o.y0 = -20.0;
   o.amplitude = 0.25;
-  o.wavelength = 8.0;  // steeper than the traverse scenes' base: cuts differ more across a wheel
+  o.wavelength = 8.0;
   o.seed = 5;
-  const BaseSurface base = BaseSurface::dem(io::makeRollingDem(o));
+  return BaseSurface::dem(io::makeRollingDem(o));
+}
+
+TEST(Footprint, WindowCutSkipsOnlyClustersAboveTheWholeBodysCut) {
+  const BaseSurface base = steepRollingBase();
   const double r = 0.1425;
   const BodyModel wheel("wheel", makeWheel(r, 0.12, 360, 1), 0.5, 0.01);
   std::mt19937_64 rng(11);
@@ -279,15 +285,8 @@ TEST(Footprint, WindowCutSkipsOnlyClustersAboveTheWholeBodysCut) {
 // Six wheels at random poses round a random point of a rolling base, close enough that
 // some meet and some do not.
 TEST(Footprint, SphereWindowsGiveTheSameIndependence) {
-  io::RollingDemOptions o;
-  o.cell = 1.0;
-  o.nx = o.ny = 41;
-  o.x0 = o.y0 = -20.0;
-  o.amplitude = 0.25;
-  o.wavelength = 8.0;
-  o.seed = 5;
   Model m;
-  m.base = BaseSurface::dem(io::makeRollingDem(o));
+  m.base = steepRollingBase();
   m.grid.spacing = 0.01;
   m.grid.x0 = m.grid.y0 = -18.0;
   m.grid.nx = m.grid.ny = 3601;
